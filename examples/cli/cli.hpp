@@ -1,0 +1,39 @@
+// examples/cli/cli.hpp: shared pieces of the crush command-line program.
+// Exit codes: 0 success, 1 failure while running, 2 usage error, 3 invalid input data.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace crush::cli {
+
+enum exit_status : int { success = 0, failure = 1, usage = 2, bad_data = 3 };
+
+/// A usage error found after parsing (an option value out of its domain): exit status 2.
+struct usage_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Every subcommand registers itself with add_<name>(root, status): it adds the subcommand with
+/// its options to `root` and arranges for `status` to receive its exit status when it runs.
+CLI::App* add_fit(CLI::App& root, int& status);
+CLI::App* add_pack(CLI::App& root, int& status);
+CLI::App* add_test(CLI::App& root, int& status);
+CLI::App* add_campaign(CLI::App& root, int& status);
+CLI::App* add_calibrate(CLI::App& root, int& status);
+CLI::App* add_study(CLI::App& root, int& status);
+
+/// A JSON number, or null for a value that is not finite (JSON has no NaN or infinity).
+inline nlohmann::json number(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
+/// [low, high] as a JSON array.
+inline nlohmann::json pair(double lo, double hi) { return nlohmann::json::array({number(lo), number(hi)}); }
+
+}  // namespace crush::cli

@@ -1,0 +1,8 @@
+// crush/crush.hpp: the umbrella header; includes every public part of the library.
+// For compile time, prefer the headers of the parts you use.
+#pragma once
+
+#include <crush/config.hpp>
+#include <crush/core/error.hpp>
+#include <crush/core/random.hpp>
+#include <crush/core/vec3.hpp>
