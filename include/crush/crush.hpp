@@ -6,3 +6,6 @@
 #include <crush/core/error.hpp>
 #include <crush/core/random.hpp>
 #include <crush/core/vec3.hpp>
+#include <crush/agglomerate/agglomerate.hpp>
+#include <crush/io/csv.hpp>
+#include <crush/strength/bond_strengths.hpp>
