@@ -1,8 +1,9 @@
 // crush/core/vec3.hpp: the 3-vector type of the library (Eigen fixed size) and small helpers.
-// Only Eigen/Core is included here: it is on the hot path of every kernel.
+// Eigen/Core and Eigen/Geometry (for cross) only: this header is on every hot path.
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products (declared in Core, defined here)
 #include <concepts>
 
 namespace crush {

@@ -1,0 +1,619 @@
+// crush/solve/scene.hpp: the DEM scene of a diametral test: sub-spheres, bonds, unbonded
+// contacts and two rigid platens normal to z; computes forces as YADE's InteractionLoop does.
+#pragma once
+
+#include <crush/agglomerate/agglomerate.hpp>
+#include <crush/contact/failure.hpp>
+#include <crush/contact/kinematics.hpp>
+#include <crush/contact/linear_friction.hpp>
+#include <crush/contact/material.hpp>
+#include <crush/contact/yade_cohesive.hpp>
+#include <crush/core/error.hpp>
+#include <crush/core/vec3.hpp>
+#include <crush/solve/features.hpp>
+#include <crush/solve/neighbors.hpp>
+#include <crush/strength/bond_strengths.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+#include <vector>
+
+namespace crush {
+
+namespace detail {
+template <class L>
+constexpr bool needs_orientation() {
+  if constexpr (requires { L::needs_orientation; })
+    return L::needs_orientation;
+  else
+    return false;
+}
+}  // namespace detail
+
+/// One bond that broke: which, when, how and where.
+template <std::floating_point T>
+struct break_event {
+  std::uint32_t bond = 0;  // index into agglomerate::bonds
+  std::uint64_t step = 0;
+  failure_mode mode = failure_mode::intact;
+  vec3<T> position = vec3<T>::Zero();  // m, midpoint of the two centres
+};
+
+/// Physical parameters of a scene.
+template <std::floating_point T, class BondLaw, class ContactLaw>
+struct scene_parameters {
+  material<T> spheres{};                    // sub-sphere material
+  T platen_young = T(1e12);                 // Pa; +inf for perfectly rigid platens
+  T platen_friction_angle = T(0);           // rad; used when platen_friction is on
+  typename BondLaw::params_type bond{};     // bond law parameters
+  typename ContactLaw::params_type contact{};  // unbonded contact law parameters
+  vec3<T> gravity{T(0), T(0), T(-9.81)};    // m/s^2; used when gravity is on
+  T verlet_skin = T(0.3);                   // fraction of the smallest radius
+
+  void validate() const {
+    spheres.validate("sub-sphere material");
+    if (!(platen_young > T(0)) || std::isnan(platen_young))
+      throw invalid_argument(detail::cat("platen Young's modulus must be > 0, got ", platen_young, " Pa"));
+    require_in_range("platen friction angle", platen_friction_angle, T(0), T(1.5707963), "rad");
+    require_positive("Verlet skin fraction", verlet_skin);
+  }
+};
+
+/// The state of the sub-spheres (structure of arrays). A position is a reference position plus a
+/// displacement, x = x0 + u: the displacements of a compression test are small, so storing them
+/// apart keeps their resolution in float (a 1e-12 m step is lost against 3e-4 m in float, not
+/// against 1e-6 m). Rotational state exists only when the scene has rotations.
+template <std::floating_point T, bool Rotations, bool Orientations = false>
+struct particle_state {
+  static_assert(Rotations || !Orientations, "orientations need rotational degrees of freedom");
+  static constexpr bool has_rotations = Rotations;
+  static constexpr bool has_orientations = Orientations;
+  template <class V>
+  using if_rot = std::conditional_t<Rotations, V, detail::absent>;
+
+  std::vector<vec3<T>> x0;   // m, reference positions (the agglomerate's)
+  std::vector<vec3<T>> u;    // m, displacements from x0
+  std::vector<vec3<T>> v;    // m/s
+  std::vector<vec3<T>> f;    // N
+  std::vector<T> radius;     // m
+  std::vector<T> mass;       // kg
+  std::vector<T> inv_mass;   // 1/kg
+  [[no_unique_address]] if_rot<std::vector<vec3<T>>> w;        // rad/s
+  [[no_unique_address]] if_rot<std::vector<vec3<T>>> torque;   // N m
+  [[no_unique_address]] if_rot<std::vector<T>> inertia;        // kg m^2
+  [[no_unique_address]] if_rot<std::vector<T>> inv_inertia;    // 1/(kg m^2)
+  [[no_unique_address]] std::conditional_t<Orientations, std::vector<Eigen::Quaternion<T>>, detail::absent> q;
+
+  std::size_t size() const noexcept { return x0.size(); }
+  vec3<T> position(std::size_t s) const noexcept { return x0[s] + u[s]; }
+  void set_position(std::size_t s, const vec3<T>& x) noexcept { u[s] = x - x0[s]; }
+  /// Centre of sphere j minus centre of sphere i, from the displacements.
+  vec3<T> separation(std::size_t i, std::size_t j) const noexcept {
+    return (x0[j] - x0[i]) + (u[j] - u[i]);
+  }
+};
+
+/// The scene. BondLaw and ContactLaw are pair laws (crush/contact); Criterion decides breaks.
+template <std::floating_point T, scene_features Features, class BondLaw, class Criterion,
+          class ContactLaw = linear_friction<T>>
+class scene {
+ public:
+  using value_type = T;
+  using bond_law = BondLaw;
+  using contact_law = ContactLaw;
+  using criterion_type = Criterion;
+  using parameters = scene_parameters<T, BondLaw, ContactLaw>;
+  static constexpr scene_features features = Features;
+
+  static_assert(std::is_same_v<typename BondLaw::value_type, T>, "bond law scalar must match the scene's");
+  static_assert(FailureCriterion<Criterion, T>, "Criterion must satisfy crush::FailureCriterion");
+  static constexpr bool orientations = detail::needs_orientation<BondLaw>();
+  static_assert(!orientations || Features.rotations,
+                "a bond law with moments needs a scene with rotations (scene_features::rotations)");
+  using particles_type = particle_state<T, Features.rotations, orientations>;
+
+  /// Builds the scene of one test: the agglomerate's spheres at rest, its bonds made force-free
+  /// with the given strengths (N), platens touching the grain at its lowest and highest points.
+  scene(const agglomerate<T>& grain, const bond_strengths<T>& strengths, const parameters& params,
+        Criterion criterion = {})
+      : params_(params), criterion_(criterion) {
+    params_.validate();
+    grain.validate();
+    strengths.validate(grain.bond_count());
+    if (grain.size() == 0) throw invalid_argument("scene: the agglomerate has no sub-spheres");
+    init_particles(grain);
+    init_bonds(grain, strengths);
+    init_platens();
+    if constexpr (Features.unbonded_contacts) rebuild_contacts();
+  }
+
+  // ---- state --------------------------------------------------------------------------------
+  particles_type& particles() noexcept { return p_; }
+  const particles_type& particles() const noexcept { return p_; }
+  const parameters& params() const noexcept { return params_; }
+
+  /// Platen faces: z = start + offset; the offsets are what moves (small numbers, for float).
+  T top_platen() const noexcept { return z_top0_ + du_top_; }        // m
+  T bottom_platen() const noexcept { return z_bottom0_ + du_bottom_; }  // m
+  T top_offset() const noexcept { return du_top_; }  // m, < 0 once the platen has moved down
+  T bottom_offset() const noexcept { return du_bottom_; }
+  void set_top_platen(T z) noexcept { du_top_ = z - z_top0_; }
+  void set_bottom_platen(T z) noexcept { du_bottom_ = z - z_bottom0_; }
+  void set_top_offset(T du) noexcept { du_top_ = du; }
+  /// Overlap of sphere s with the top / bottom platen (m; > 0 in contact).
+  T top_overlap(std::size_t s) const noexcept { return (p_.u[s].z() - du_top_) - gap_top_[s]; }
+  T bottom_overlap(std::size_t s) const noexcept { return (du_bottom_ - p_.u[s].z()) - gap_bottom_[s]; }
+  /// Velocity of the top platen along z (m/s; < 0 compresses). Integrators move the platen with
+  /// the spheres, as YADE's NewtonIntegrator moves a body of imposed velocity.
+  T top_velocity() const noexcept { return top_velocity_; }
+  void set_top_velocity(T v) noexcept { top_velocity_ = v; }
+  void drift_platens(T dt) noexcept { du_top_ += top_velocity_ * dt; }
+  T initial_gap() const noexcept { return z_top0_ - z_bottom0_; }  // m, platen gap at the start
+  T top_platen_start() const noexcept { return z_top0_; }
+
+  /// Force the grain exerts on the top platen along +z (N) and on the bottom one along -z, as
+  /// computed by the last compute_forces (YADE O.forces.f(platen)).
+  T force_top() const noexcept { return force_top_; }
+  T force_bottom() const noexcept { return force_bottom_; }
+
+  std::size_t bond_count_initial() const noexcept { return bond_count0_; }
+  std::size_t bonds_intact() const noexcept { return intact_; }
+  std::size_t bonds_active() const noexcept { return bi_.size(); }  // intact + sliding ones
+  std::size_t contacts_active() const noexcept { return contacts_active_; }
+  std::uint64_t step_count() const noexcept { return step_; }
+  void advance_step_counter() noexcept { ++step_; }
+
+  /// Breaks of the last compute_forces (cleared at its start).
+  const std::vector<break_event<T>>& new_breaks() const noexcept { return new_breaks_; }
+
+  /// Intact state of every original bond (for fragments and VTK output).
+  const std::vector<std::uint8_t>& bond_intact_mask() const noexcept { return intact_mask_; }
+
+  /// Original bond index of each active bond, and its two spheres.
+  const std::vector<std::uint32_t>& active_bond_ids() const noexcept { return bid_; }
+
+  /// Stiffness sum per sphere (N/m): sum of kn and ks of its bonds and contacts and platens;
+  /// the bound of the stability limit (Gershgorin).
+  std::vector<T> stiffness_sums() const {
+    std::vector<T> k(p_.size(), T(0));
+    for (std::size_t b = 0; b < bi_.size(); ++b) {
+      const T kb = std::max(bonds_[b].kn, bonds_[b].ks);
+      k[bi_[b]] += kb;
+      k[bj_[b]] += kb;
+    }
+    for (std::size_t s = 0; s < p_.size(); ++s) k[s] += T(2) * platen_kn_[s];
+    return k;
+  }
+
+  /// Calls pair(i, j, n, kn, ks, kr, ktw, arm1, arm2) for every active bond and unbonded contact,
+  /// and platen(s, kn) for every sphere within `platen_reach` of a platen: the springs of the
+  /// linearised scene (for stability limits and linear solvers).
+  template <class PairFn, class PlatenFn>
+  void for_each_linear_spring(PairFn&& pair, PlatenFn&& platen, T platen_reach) const {
+    for (std::size_t b = 0; b < bi_.size(); ++b) {
+      const std::uint32_t i = bi_[b], j = bj_[b];
+      const vec3<T> d = p_.separation(i, j);
+      const T dist = d.norm();
+      const T ov = p_.radius[i] + p_.radius[j] - dist;
+      T kr = T(0), ktw = T(0);
+      if constexpr (BondLaw::has_moments) {
+        if (!bstate_[b].cohesion_broken) {
+          kr = bonds_[b].kr;
+          ktw = bonds_[b].ktw;
+        }
+      }
+      pair(i, j, vec3<T>(d / dist), bonds_[b].kn, bonds_[b].ks, kr, ktw,
+           p_.radius[i] - T(0.5) * ov, p_.radius[j] - T(0.5) * ov);
+    }
+    if constexpr (Features.unbonded_contacts) {
+      for (std::size_t c = 0; c < ci_.size(); ++c) {
+        if (!cactive_[c]) continue;
+        const std::uint32_t i = ci_[c], j = cj_[c];
+        const vec3<T> d = p_.separation(i, j);
+        const T dist = d.norm();
+        const T ov = p_.radius[i] + p_.radius[j] - dist;
+        pair(i, j, vec3<T>(d / dist), contacts_[c].kn, contacts_[c].ks, T(0), T(0),
+             p_.radius[i] - T(0.5) * ov, p_.radius[j] - T(0.5) * ov);
+      }
+    }
+    for (std::size_t s = 0; s < p_.size(); ++s) {
+      if (-bottom_overlap(s) < platen_reach) platen(s, platen_kn_[s]);
+      if (-top_overlap(s) < platen_reach) platen(s, platen_kn_[s]);
+    }
+  }
+
+  /// The bond constants and history (read-only) of active bond b.
+  const typename BondLaw::bond_type& bond(std::size_t b) const noexcept { return bonds_[b]; }
+  const typename BondLaw::state_type& bond_state(std::size_t b) const noexcept { return bstate_[b]; }
+  std::uint32_t bond_i(std::size_t b) const noexcept { return bi_[b]; }
+  std::uint32_t bond_j(std::size_t b) const noexcept { return bj_[b]; }
+
+  // ---- forces -------------------------------------------------------------------------------
+
+  /// Computes every force and torque from the current positions and velocities (YADE:
+  /// ForceResetter + InteractionLoop): bonds, unbonded contacts, platens, gravity. Bonds that
+  /// break are queued during the loop and removed after it.
+  void compute_forces(T dt) {
+    new_breaks_.clear();
+    for (auto& f : p_.f) f.setZero();
+    if constexpr (Features.rotations)
+      for (auto& t : p_.torque) t.setZero();
+
+    bond_forces(dt);
+    if constexpr (Features.unbonded_contacts) contact_forces(dt);
+    platen_forces(dt);
+    if constexpr (Features.gravity)
+      for (std::size_t s = 0; s < p_.size(); ++s) p_.f[s] += p_.mass[s] * params_.gravity;
+    apply_removals();
+  }
+
+  /// Total elastic energy in bonds, contacts and platen contacts (J).
+  T elastic_energy() const {
+    T e = T(0);
+    for (std::size_t b = 0; b < bi_.size(); ++b) {
+      const T ov = p_.radius[bi_[b]] + p_.radius[bj_[b]] - p_.separation(bi_[b], bj_[b]).norm();
+      e += BondLaw::elastic_energy(bonds_[b], bstate_[b], ov);
+    }
+    if constexpr (Features.unbonded_contacts) {
+      for (std::size_t c = 0; c < ci_.size(); ++c) {
+        const T ov = p_.radius[ci_[c]] + p_.radius[cj_[c]] - p_.separation(ci_[c], cj_[c]).norm();
+        e += ContactLaw::elastic_energy(contacts_[c], cstate_[c], ov);
+      }
+    }
+    for (std::size_t s = 0; s < p_.size(); ++s) {
+      const T ob = bottom_overlap(s);
+      const T ot = top_overlap(s);
+      if (ob > T(0)) e += T(0.5) * platen_kn_[s] * ob * ob;
+      if (ot > T(0)) e += T(0.5) * platen_kn_[s] * ot * ot;
+    }
+    return e;
+  }
+
+  /// Kinetic energy of the sub-spheres (J), translational and rotational.
+  T kinetic_energy() const {
+    T e = T(0);
+    for (std::size_t s = 0; s < p_.size(); ++s) {
+      e += T(0.5) * p_.mass[s] * p_.v[s].squaredNorm();
+      if constexpr (Features.rotations) e += T(0.5) * p_.inertia[s] * p_.w[s].squaredNorm();
+    }
+    return e;
+  }
+
+  /// Rebuilds the candidate list of unbonded contacts if spheres moved more than half the skin
+  /// since the last build (or a bond was removed). Called by the solvers once per step.
+  void update_neighbors() {
+    if constexpr (Features.unbonded_contacts) {
+      if (contacts_dirty_ || max_displacement_since_build() > T(0.5) * skin_) rebuild_contacts();
+    }
+  }
+
+ private:
+  void init_particles(const agglomerate<T>& g) {
+    const std::size_t n = g.size();
+    p_.x0 = g.centres;
+    p_.u.assign(n, vec3<T>::Zero());
+    p_.v.assign(n, vec3<T>::Zero());
+    p_.f.assign(n, vec3<T>::Zero());
+    p_.radius = g.radii;
+    p_.mass.resize(n);
+    p_.inv_mass.resize(n);
+    for (std::size_t s = 0; s < n; ++s) {
+      p_.mass[s] = sphere_mass(params_.spheres.density, g.radii[s]);
+      p_.inv_mass[s] = T(1) / p_.mass[s];
+    }
+    if constexpr (Features.rotations) {
+      p_.w.assign(n, vec3<T>::Zero());
+      p_.torque.assign(n, vec3<T>::Zero());
+      p_.inertia.resize(n);
+      p_.inv_inertia.resize(n);
+      for (std::size_t s = 0; s < n; ++s) {
+        p_.inertia[s] = sphere_inertia(p_.mass[s], g.radii[s]);
+        p_.inv_inertia[s] = T(1) / p_.inertia[s];
+      }
+    }
+    if constexpr (orientations) p_.q.assign(n, Eigen::Quaternion<T>::Identity());
+    min_radius_ = *std::min_element(g.radii.begin(), g.radii.end());
+    skin_ = params_.verlet_skin * min_radius_;
+  }
+
+  pair_kinematics<T> kinematics(std::uint32_t i, std::uint32_t j, const vec3<T>& d0) const noexcept {
+    pair_kinematics<T> k;
+    k.d = d0 + (p_.u[j] - p_.u[i]);
+    k.v1 = p_.v[i];
+    k.v2 = p_.v[j];
+    if constexpr (Features.rotations) {
+      k.w1 = p_.w[i];
+      k.w2 = p_.w[j];
+    } else {
+      k.w1.setZero();
+      k.w2.setZero();
+    }
+    k.r1 = p_.radius[i];
+    k.r2 = p_.radius[j];
+    if constexpr (orientations) {
+      k.q1 = p_.q[i];
+      k.q2 = p_.q[j];
+    }
+    return k;
+  }
+
+  void init_bonds(const agglomerate<T>& g, const bond_strengths<T>& st) {
+    const std::size_t nb = g.bond_count();
+    bond_count0_ = nb;
+    bi_.resize(nb);
+    bj_.resize(nb);
+    bid_.resize(nb);
+    bd0_.resize(nb);
+    bonds_.resize(nb);
+    bstate_.resize(nb);
+    intact_mask_.assign(nb, 1);
+    for (std::size_t b = 0; b < nb; ++b) {
+      const auto [i, j] = g.bonds[b];
+      bi_[b] = i;
+      bj_[b] = j;
+      bid_[b] = static_cast<std::uint32_t>(b);
+      bd0_[b] = p_.x0[j] - p_.x0[i];
+      bonds_[b] = BondLaw::make_bond(params_.spheres, g.radii[i], params_.spheres, g.radii[j],
+                                     st.normal[b], st.shear[b], params_.bond);
+      bstate_[b] = BondLaw::make_state(kinematics(i, j, bd0_[b]), params_.bond);
+    }
+    intact_ = nb;
+    new_breaks_.reserve(nb);
+    removals_.reserve(nb);
+  }
+
+  void init_platens() {
+    z_bottom0_ = std::numeric_limits<T>::infinity();
+    z_top0_ = -std::numeric_limits<T>::infinity();
+    for (std::size_t s = 0; s < p_.size(); ++s) {
+      z_bottom0_ = std::min(z_bottom0_, p_.x0[s].z() - p_.radius[s]);
+      z_top0_ = std::max(z_top0_, p_.x0[s].z() + p_.radius[s]);
+    }
+    gap_top_.resize(p_.size());
+    gap_bottom_.resize(p_.size());
+    for (std::size_t s = 0; s < p_.size(); ++s) {  // >= 0: the platens touch the grain at the start
+      gap_top_[s] = z_top0_ - (p_.x0[s].z() + p_.radius[s]);
+      gap_bottom_[s] = (p_.x0[s].z() - p_.radius[s]) - z_bottom0_;
+    }
+    platen_kn_.resize(p_.size());
+    platen_ks_.resize(p_.size());
+    for (std::size_t s = 0; s < p_.size(); ++s) {
+      platen_kn_[s] = yade_platen_stiffness(params_.platen_young, params_.spheres.young, p_.radius[s]);
+      platen_ks_[s] = params_.spheres.poisson * platen_kn_[s];
+    }
+    if constexpr (Features.platen_friction) {
+      platen_shear_top_.assign(p_.size(), vec3<T>::Zero());
+      platen_shear_bottom_.assign(p_.size(), vec3<T>::Zero());
+      platen_tan_ = std::tan(params_.platen_friction_angle);
+    }
+  }
+
+  void bond_forces(T dt) {
+    const std::size_t nb = bi_.size();
+    for (std::size_t b = 0; b < nb; ++b) {
+      const std::uint32_t i = bi_[b];
+      const std::uint32_t j = bj_[b];
+      const pair_response<T> r =
+          BondLaw::step(params_.bond, bonds_[b], bstate_[b], kinematics(i, j, bd0_[b]), dt, criterion_);
+      if (r.broke != failure_mode::intact) {
+        new_breaks_.push_back({bid_[b], step_, r.broke, T(0.5) * (p_.position(i) + p_.position(j))});
+        intact_mask_[bid_[b]] = 0;
+        --intact_;
+      }
+      if (r.remove) {
+        removals_.push_back(static_cast<std::uint32_t>(b));
+        continue;
+      }
+      p_.f[i] += r.force1;
+      p_.f[j] -= r.force1;
+      if constexpr (Features.rotations) {
+        p_.torque[i] += r.torque1;
+        p_.torque[j] += r.torque2;
+      }
+    }
+  }
+
+  void apply_removals() {
+    if (removals_.empty()) return;
+    // Stable compaction keeps the bond order (and so the summation order) deterministic.
+    std::size_t out = 0, next = 0;
+    for (std::size_t b = 0; b < bi_.size(); ++b) {
+      if (next < removals_.size() && removals_[next] == b) {
+        ++next;
+        continue;
+      }
+      if (out != b) {
+        bi_[out] = bi_[b];
+        bj_[out] = bj_[b];
+        bid_[out] = bid_[b];
+        bd0_[out] = bd0_[b];
+        bonds_[out] = bonds_[b];
+        bstate_[out] = bstate_[b];
+      }
+      ++out;
+    }
+    bi_.resize(out);
+    bj_.resize(out);
+    bid_.resize(out);
+    bd0_.resize(out);
+    bonds_.resize(out);
+    bstate_.resize(out);
+    removals_.clear();
+    contacts_dirty_ = true;  // the pair may meet again as an unbonded contact
+  }
+
+  // ---- unbonded contacts (Verlet list of candidate pairs) ------------------------------------
+
+  T max_displacement_since_build() const noexcept {
+    T m2 = T(0);
+    for (std::size_t s = 0; s < p_.size(); ++s) m2 = std::max(m2, (p_.u[s] - u_at_build_[s]).squaredNorm());
+    return std::sqrt(m2);
+  }
+
+  void rebuild_contacts() {
+    // Candidate pairs: within r1 + r2 + skin, not joined by an active bond.
+    std::vector<std::uint64_t> bonded;
+    bonded.reserve(bi_.size());
+    for (std::size_t b = 0; b < bi_.size(); ++b)
+      bonded.push_back((std::uint64_t{bi_[b]} << 32) | bj_[b]);
+    std::sort(bonded.begin(), bonded.end());
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    std::vector<vec3<T>> x(p_.size());
+    for (std::size_t s = 0; s < p_.size(); ++s) x[s] = p_.position(s);
+    find_close_pairs(x, p_.radius, skin_, pairs);
+    std::vector<std::uint32_t> ni, nj;
+    std::vector<typename ContactLaw::contact_type> nc;
+    std::vector<typename ContactLaw::state_type> ns;
+    std::vector<std::uint8_t> nactive;
+    ni.reserve(pairs.size());
+    std::size_t old = 0;
+    for (const auto& [i, j] : pairs) {
+      const std::uint64_t key = (std::uint64_t{i} << 32) | j;
+      if (std::binary_search(bonded.begin(), bonded.end(), key)) continue;
+      // Keep the history of a pair that was already a candidate (both lists are sorted).
+      while (old < ci_.size() && ((std::uint64_t{ci_[old]} << 32) | cj_[old]) < key) ++old;
+      ni.push_back(i);
+      nj.push_back(j);
+      if (old < ci_.size() && ci_[old] == i && cj_[old] == j) {
+        nc.push_back(contacts_[old]);
+        ns.push_back(cstate_[old]);
+        nactive.push_back(cactive_[old]);
+      } else {
+        nc.push_back(ContactLaw::make_contact(params_.spheres, p_.radius[i], params_.spheres,
+                                              p_.radius[j], params_.contact));
+        ns.push_back(ContactLaw::make_state(kinematics(i, j, p_.x0[j] - p_.x0[i])));
+        nactive.push_back(0);
+      }
+    }
+    ci_ = std::move(ni);
+    cj_ = std::move(nj);
+    contacts_ = std::move(nc);
+    cstate_ = std::move(ns);
+    cactive_ = std::move(nactive);
+    u_at_build_ = p_.u;
+    contacts_dirty_ = false;
+  }
+
+  void contact_forces(T dt) {
+    std::size_t active = 0;
+    for (std::size_t c = 0; c < ci_.size(); ++c) {
+      const std::uint32_t i = ci_[c];
+      const std::uint32_t j = cj_[c];
+      const vec3<T> d0 = p_.x0[j] - p_.x0[i];
+      const vec3<T> d = d0 + (p_.u[j] - p_.u[i]);
+      const T reach = p_.radius[i] + p_.radius[j];
+      if (d.squaredNorm() > reach * reach) {  // apart: no interaction, no history (YADE erases)
+        if (cactive_[c]) {
+          cactive_[c] = 0;
+          cstate_[c].shear_force.setZero();
+        }
+        continue;
+      }
+      const pair_kinematics<T> k = kinematics(i, j, d0);
+      if (!cactive_[c]) {  // a new contact starts with the current normal and no shear force
+        cstate_[c] = ContactLaw::make_state(k);
+        cactive_[c] = 1;
+      }
+      const pair_response<T> r = ContactLaw::step(params_.contact, contacts_[c], cstate_[c], k, dt);
+      if (r.remove) {
+        cactive_[c] = 0;
+        continue;
+      }
+      ++active;
+      p_.f[i] += r.force1;
+      p_.f[j] -= r.force1;
+      if constexpr (Features.rotations) {
+        p_.torque[i] += r.torque1;
+        p_.torque[j] += r.torque2;
+      }
+    }
+    contacts_active_ = active;
+  }
+
+  // ---- platens --------------------------------------------------------------------------------
+
+  void platen_forces(T dt) {
+    T top = T(0), bottom = T(0);
+    for (std::size_t s = 0; s < p_.size(); ++s) {
+      const T r = p_.radius[s];
+      const T ob = bottom_overlap(s);
+      const T ot = top_overlap(s);
+      if (ob > T(0)) {
+        const T fn = platen_kn_[s] * ob;  // YADE FrictPhys: Fn = kn overlap, no tension
+        p_.f[s].z() += fn;
+        bottom += fn;
+        if constexpr (Features.platen_friction) platen_shear(s, fn, r, T(1), platen_shear_bottom_[s], dt);
+      } else if constexpr (Features.platen_friction) {
+        platen_shear_bottom_[s].setZero();
+      }
+      if (ot > T(0)) {
+        const T fn = platen_kn_[s] * ot;
+        p_.f[s].z() -= fn;
+        top += fn;
+        if constexpr (Features.platen_friction) platen_shear(s, fn, r, T(-1), platen_shear_top_[s], dt);
+      } else if constexpr (Features.platen_friction) {
+        platen_shear_top_[s].setZero();
+      }
+    }
+    force_top_ = top;
+    force_bottom_ = bottom;
+  }
+
+  // Tangential spring at a platen whose outward normal (into the grain) is side * z; the platens
+  // do not move sideways, so the slip is the sphere's contact-point velocity in the plane.
+  void platen_shear(std::size_t s, T fn, T r, T side, vec3<T>& fs, T dt) {
+    const vec3<T> n(T(0), T(0), side);  // from the platen into the sphere
+    vec3<T> vc = p_.v[s];
+    if constexpr (Features.rotations) vc += p_.w[s].cross(-r * n);
+    vc -= n.dot(vc) * n;
+    fs -= platen_ks_[s] * vc * dt;
+    fs.z() = T(0);
+    const T max_fs = fn * platen_tan_;
+    const T f2 = fs.squaredNorm();
+    if (f2 > max_fs * max_fs) fs *= max_fs / std::sqrt(f2);
+    p_.f[s] += fs;
+    if constexpr (Features.rotations) p_.torque[s] += (-r * n).cross(fs);
+  }
+
+  parameters params_;
+  [[no_unique_address]] Criterion criterion_;
+  particles_type p_;
+  T min_radius_ = T(0);
+  T skin_ = T(0);
+
+  // active bonds (structure of arrays)
+  std::vector<std::uint32_t> bi_, bj_, bid_;
+  std::vector<vec3<T>> bd0_;  // m, x0[j] - x0[i]
+  std::vector<typename BondLaw::bond_type> bonds_;
+  std::vector<typename BondLaw::state_type> bstate_;
+  std::vector<std::uint8_t> intact_mask_;
+  std::size_t bond_count0_ = 0;
+  std::size_t intact_ = 0;
+  std::vector<std::uint32_t> removals_;
+  std::vector<break_event<T>> new_breaks_;
+  std::uint64_t step_ = 0;
+
+  // unbonded contact candidates
+  std::vector<std::uint32_t> ci_, cj_;
+  std::vector<typename ContactLaw::contact_type> contacts_;
+  std::vector<typename ContactLaw::state_type> cstate_;
+  std::vector<std::uint8_t> cactive_;
+  std::vector<vec3<T>> u_at_build_;
+  bool contacts_dirty_ = true;
+  std::size_t contacts_active_ = 0;
+
+  // platens
+  T z_bottom0_ = T(0), z_top0_ = T(0), du_top_ = T(0), du_bottom_ = T(0), top_velocity_ = T(0);
+  std::vector<T> gap_top_, gap_bottom_;  // m, distance of each sphere to the platens at the start
+  std::vector<T> platen_kn_, platen_ks_;
+  [[no_unique_address]] std::conditional_t<Features.platen_friction, std::vector<vec3<T>>, detail::absent>
+      platen_shear_top_, platen_shear_bottom_;
+  [[no_unique_address]] std::conditional_t<Features.platen_friction, T, detail::absent> platen_tan_{};
+  T force_top_ = T(0), force_bottom_ = T(0);
+};
+
+}  // namespace crush
