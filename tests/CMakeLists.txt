@@ -62,15 +62,16 @@ set_tests_properties("headers: every public header compiles on its own" PROPERTI
 
 # ---- static checks: concepts satisfied, templates instantiated for float/double/long double --
 file(GLOB _static_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/static/*.cpp)
-if(_static_sources)
-  add_executable(test_static ${_static_sources})
-  target_link_libraries(test_static PRIVATE crush::crush)
-  crush_target_warnings(test_static)
-  target_compile_options(test_static PRIVATE -Werror)
-  add_test(NAME "static: concepts and float/double/long double instantiations" COMMAND test_static)
-  set_tests_properties("static: concepts and float/double/long double instantiations"
+foreach(_src IN LISTS _static_sources)  # one program per file: each is a translation unit with main()
+  get_filename_component(_name ${_src} NAME_WE)
+  add_executable(test_${_name} ${_src})
+  target_link_libraries(test_${_name} PRIVATE crush::crush)
+  crush_target_warnings(test_${_name})
+  target_compile_options(test_${_name} PRIVATE -Werror)
+  add_test(NAME "static: ${_name} (concepts; float, double, long double instantiations)" COMMAND test_${_name})
+  set_tests_properties("static: ${_name} (concepts; float, double, long double instantiations)"
     PROPERTIES LABELS "static")
-endif()
+endforeach()
 
 # ---- compile-fail checks: a wrong policy must not compile, and the error names the concept --
 # Each file in compile_fail/ starts with a line "// expect-error: <regex>".

@@ -1,15 +1,155 @@
-// examples/cli/cmd_test.cpp: the `crush test` subcommand (placeholder until issue 5 lands).
+// examples/cli/cmd_test.cpp: `crush test`, one virtual diametral compression test of a grain read
+// from CSV files, with its curve, break log and VTK frames on request.
 #include "cli.hpp"
+#include "engine_options.hpp"
+#include "test_runner.hpp"
 
+#include <crush/agglomerate/connectivity.hpp>
+#include <crush/io/agglomerate_csv.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <limits>
+#include <memory>
 
 namespace crush::cli {
+namespace {
+
+struct test_command {
+  std::string spheres, bonds;
+  engine_options engine;
+  strength_options strength;
+  bool unbreakable = false;
+  std::string curve_path, events_path, vtk_dir;
+  std::uint64_t vtk_every = 10000, curve_every = 0;
+  bool json = false;
+  CLI::Option* distribution_opt = nullptr;
+  CLI::Option* seed_opt = nullptr;
+
+  template <std::floating_point T>
+  int run() const {
+    agglomerate<T> grain = io::read_spheres_csv<T>(spheres);
+    const io::bond_table<T> table = io::read_bonds_csv<T>(bonds, grain);
+    if (grain.bond_count() == 0) throw input_error(bonds, 0, 0, "no bonds: a test needs a bonded grain");
+    require_connected(grain, "the grain of --spheres/--bonds");
+
+    bond_strengths<T> st;
+    const bool sample = distribution_opt->count() > 0 || seed_opt->count() > 0 || table.kind == io::bond_values::none;
+    std::string source;
+    if (unbreakable) {
+      const T huge = std::numeric_limits<T>::max() / T(16);
+      st.normal.assign(grain.bond_count(), huge);
+      st.shear.assign(grain.bond_count(), huge);
+      source = "unbreakable";
+    } else if (sample) {
+      random_engine g = make_stream(strength.seed, 0);
+      strength.sample(grain, g, st);
+      source = strength.distribution;
+    } else {
+      st.normal = table.normal;
+      st.shear = table.shear;
+      if (table.kind == io::bond_values::cohesion)
+        for (std::size_t b = 0; b < grain.bond_count(); ++b) {
+          const T area = yade_bond_area(grain.radii[grain.bonds[b].i], grain.radii[grain.bonds[b].j]);
+          st.normal[b] *= area;
+          st.shear[b] *= area;
+        }
+      source = "file";
+    }
+
+    test_setup<T> setup = engine.setup<T>();
+    test_recorders<T> rec;
+    rec.want_curve = !curve_path.empty();
+    rec.curve_every = curve_every;
+    rec.events = !events_path.empty();
+    rec.vtk_dir = vtk_dir;
+    rec.vtk_every = vtk_every;
+    if (!vtk_dir.empty()) std::filesystem::create_directories(vtk_dir);
+    T dt = 0, limit = 0;
+    const test_result<T> r = run_recorded_test(grain, st, setup, rec, dt, limit);
+
+    if (!curve_path.empty()) {
+      std::ofstream os(curve_path);
+      if (!os) throw input_error(curve_path, 0, 0, "cannot open for writing");
+      os << "step,time_s,displacement_m,force_top_N,force_bottom_N,bonds_intact\n" << std::setprecision(17);
+      for (const auto& p : rec.curve.points)
+        os << p.step << ',' << p.time << ',' << p.displacement << ',' << p.force_top << ',' << p.force_bottom << ','
+           << p.bonds_intact << '\n';
+    }
+    if (!events_path.empty()) {
+      std::ofstream os(events_path);
+      if (!os) throw input_error(events_path, 0, 0, "cannot open for writing");
+      os << "bond,i,j,step,time_s,displacement_m,mode,x_m,y_m,z_m\n" << std::setprecision(17);
+      for (const auto& e : rec.log.events)
+        os << e.bond << ',' << grain.bonds[e.bond].i << ',' << grain.bonds[e.bond].j << ',' << e.step << ','
+           << e.time << ',' << e.displacement << ',' << to_string(e.mode) << ',' << e.position.x() << ','
+           << e.position.y() << ',' << e.position.z() << '\n';
+    }
+
+    if (json) {
+      nlohmann::json j;
+      j["peak_force"] = number(static_cast<double>(r.peak_force));
+      j["sigma"] = number(static_cast<double>(r.sigma));
+      j["displacement_at_peak"] = number(static_cast<double>(r.displacement_at_peak));
+      j["diameter"] = number(static_cast<double>(r.diameter));
+      j["bonds_initial"] = r.bonds_initial;
+      j["bonds_broken"] = r.bonds_broken;
+      j["bonds_broken_tension"] = r.bonds_broken_tension;
+      j["bonds_broken_shear"] = r.bonds_broken_shear;
+      j["fragments"] = r.fragments;
+      j["largest_fragment_fraction"] = number(static_cast<double>(r.largest_fragment_fraction));
+      j["steps"] = r.steps;
+      j["dt"] = number(static_cast<double>(r.dt));
+      j["stability_limit"] = number(static_cast<double>(r.stability_limit));
+      j["wall_seconds"] = r.wall_seconds;
+      j["stop_reason"] = to_string(r.reason);
+      j["strengths"] = source;
+      j["precision"] = engine.precision;
+      j["solver"] = engine.solver;
+      j["n_spheres"] = grain.size();
+      if (!vtk_dir.empty()) j["vtk_frames"] = rec.frames_written;
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << std::setprecision(6) << "diametral test of " << grain.size() << " sub-spheres, " << r.bonds_initial
+                << " bonds (strengths: " << source << ")\n"
+                << "  peak force            " << r.peak_force << " N at " << r.displacement_at_peak << " m\n"
+                << "  tensile strength      " << r.sigma << " Pa  (F / d^2, d = " << r.diameter << " m)\n"
+                << "  bonds broken          " << r.bonds_broken << " (" << r.bonds_broken_tension << " tension, "
+                << r.bonds_broken_shear << " shear)\n"
+                << "  fragments             " << r.fragments << ", largest " << r.largest_fragment_fraction
+                << " of the mass\n"
+                << "  steps                 " << r.steps << " of dt = " << r.dt << " s (stability limit " << r.stability_limit
+                << " s)\n"
+                << "  stopped by            " << to_string(r.reason) << " after " << r.wall_seconds << " s\n";
+    }
+    return success;
+  }
+};
+
+}  // namespace
 
 CLI::App* add_test(CLI::App& root, int& status) {
+  auto cmd = std::make_shared<test_command>();
   CLI::App* sub = root.add_subcommand("test", "One virtual diametral compression test");
-  sub->callback([&status] {
-    std::cerr << "crush test: not available in this version yet\n";
-    status = failure;
+  sub->add_option("--spheres", cmd->spheres, "Sub-spheres CSV (x,y,z,r in m)")->required();
+  sub->add_option("--bonds", cmd->bonds,
+                  "Bonds CSV (i,j[,normal_strength_N,shear_strength_N | normal_cohesion_Pa,shear_cohesion_Pa])")
+      ->required();
+  cmd->engine.add_to(sub);
+  cmd->strength.add_to(sub);
+  cmd->distribution_opt = sub->get_option("--distribution");
+  cmd->seed_opt = sub->get_option("--seed");
+  sub->add_flag("--unbreakable", cmd->unbreakable, "No bond ever breaks (elastic checks)");
+  sub->add_option("--curve", cmd->curve_path, "Write the force-displacement curve (CSV)");
+  sub->add_option("--curve-every", cmd->curve_every, "Steps between curve points (default: about 4000 points)");
+  sub->add_option("--events", cmd->events_path, "Write the break log (CSV)");
+  sub->add_option("--vtk-dir", cmd->vtk_dir, "Write VTK frames (.vtp) into this folder");
+  sub->add_option("--vtk-every", cmd->vtk_every, "Steps between VTK frames")->capture_default_str();
+  sub->add_flag("--json", cmd->json, "Print the result as JSON");
+  sub->callback([cmd, &status] {
+    status = cmd->engine.precision == "float" ? cmd->run<float>() : cmd->run<double>();
   });
   return sub;
 }

@@ -40,11 +40,14 @@ concept FailureCriterion = std::floating_point<T> && requires(const C& c, const 
 namespace detail {
 /// True when the criterion never breaks a bond whose demands are both at or below capacity (it
 /// lets bond laws skip work in the common case). A criterion says so with a static member
-/// `holds_below_capacity = true`; without it, the law always asks the criterion.
+/// `holds_below_capacity = true`, or a member function of that name when it is known only at run
+/// time; without either, the law always asks the criterion.
 template <class C>
-constexpr bool holds_below_capacity() {
-  if constexpr (requires { C::holds_below_capacity; })
+constexpr bool holds_below_capacity(const C& c) {
+  if constexpr (requires { C::holds_below_capacity; } && !requires { c.holds_below_capacity(); })
     return C::holds_below_capacity;
+  else if constexpr (requires { { c.holds_below_capacity() } -> std::convertible_to<bool>; })
+    return c.holds_below_capacity();
   else
     return false;
 }
@@ -86,6 +89,32 @@ struct linear_interaction_sum {
     const T rs = d.shear_capacity > T(0) ? d.shear / d.shear_capacity : (d.shear > T(0) ? inf : T(0));
     if (!(rt + rs >= T(1))) return failure_mode::intact;
     return rt >= rs ? failure_mode::tension : failure_mode::shear;
+  }
+};
+
+/// The shipped criteria by name, for programs that choose one at run time.
+enum class failure_rule : std::uint8_t { tension_or_shear, tension_and_shear, linear_interaction_sum };
+
+inline constexpr const char* to_string(failure_rule r) noexcept {
+  switch (r) {
+    case failure_rule::tension_and_shear: return "tension-and-shear";
+    case failure_rule::linear_interaction_sum: return "linear-sum";
+    default: return "tension-or-shear";
+  }
+}
+
+/// One of the shipped criteria, chosen at run time (one instantiation instead of three; the
+/// switch is on the rare path only, where a demand exceeds a capacity).
+struct selectable_criterion {
+  failure_rule rule = failure_rule::tension_or_shear;
+  constexpr bool holds_below_capacity() const noexcept { return rule != failure_rule::linear_interaction_sum; }
+  template <std::floating_point T>
+  constexpr failure_mode operator()(const bond_demand<T>& d) const noexcept {
+    switch (rule) {
+      case failure_rule::tension_and_shear: return tension_and_shear{}(d);
+      case failure_rule::linear_interaction_sum: return linear_interaction_sum{}(d);
+      default: return tension_or_shear{}(d);
+    }
   }
 };
 

@@ -6,7 +6,7 @@
 #include <crush/contact/failure.hpp>
 #include <crush/contact/kinematics.hpp>
 #include <crush/contact/material.hpp>
-#include <crush/contact/yade_cohesive.hpp>
+#include <crush/contact/concepts.hpp>
 
 #include <cmath>
 #include <concepts>
@@ -48,6 +48,10 @@ struct linear_friction {
     T e = T(0.5) * c.kn * overlap * overlap;
     if (c.ks > T(0)) e += T(0.5) * s.shear_force.squaredNorm() / c.ks;
     return e;
+  }
+
+  static pair_stiffness<T> stiffness(const contact_type& c, const state_type&, T) noexcept {
+    return {c.kn, c.ks, T(0), T(0)};
   }
 
   /// One step of one contact. A pair that does not overlap exerts nothing; its shear history is

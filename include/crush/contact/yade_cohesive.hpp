@@ -4,6 +4,7 @@
 // fragile breakage, frictional contact after a shear break.
 #pragma once
 
+#include <crush/contact/concepts.hpp>
 #include <crush/contact/failure.hpp>
 #include <crush/contact/kinematics.hpp>
 #include <crush/contact/material.hpp>
@@ -14,16 +15,6 @@
 #include <concepts>
 
 namespace crush {
-
-/// What a pair law returns for one step of one pair.
-template <std::floating_point T>
-struct pair_response {
-  vec3<T> force1 = vec3<T>::Zero();   // N, on sphere 1 (sphere 2 gets -force1)
-  vec3<T> torque1 = vec3<T>::Zero();  // N m, on sphere 1
-  vec3<T> torque2 = vec3<T>::Zero();  // N m, on sphere 2
-  failure_mode broke = failure_mode::intact;  // set on the step a bond breaks
-  bool remove = false;                 // the pair no longer interacts: drop it
-};
 
 /// The reference state of a new bond.
 enum class bond_reference {
@@ -100,6 +91,12 @@ struct yade_cohesive {
     return e;
   }
 
+  static pair_stiffness<T> stiffness(const bond_type& b, const state_type& s) noexcept {
+    if (s.cohesion_broken) return {b.kn, b.ks, T(0), T(0)};
+    return {b.kn, b.ks, b.kr, b.ktw};
+  }
+  static bool intact(const state_type& s) noexcept { return !s.cohesion_broken; }
+
   /// One step of one bond: YADE Law2_ScGeom6D_CohFrictPhys_CohesionMoment::go with fragile bonds,
   /// the failure decided by `criterion` (tension_or_shear reproduces YADE).
   template <class Criterion>
@@ -125,7 +122,7 @@ struct yade_cohesive {
     if (!s.cohesion_broken) {
       // The common case, both demands below their capacities, needs no square root when the
       // criterion is known to hold a bond there (detail::holds_below_capacity).
-      const bool quiet = detail::holds_below_capacity<Criterion>() && -fn <= b.normal_adhesion &&
+      const bool quiet = detail::holds_below_capacity(criterion) && -fn <= b.normal_adhesion &&
                          fs2 <= max_fs * max_fs;
       const failure_mode mode =
           quiet ? failure_mode::intact

@@ -37,7 +37,7 @@ struct csv_table {
     std::string have;
     for (const auto& h : header) have += (have.empty() ? "" : ", ") + h;
     throw input_error(source, 1, 0,
-                      detail::cat("no column '", name, "' (columns: ", have.empty() ? "none" : have, ")"));
+                      crush::detail::cat("no column '", name, "' (columns: ", have.empty() ? "none" : have, ")"));
   }
 
   bool has_column(std::string_view name) const {
@@ -61,7 +61,7 @@ struct csv_table {
     if (c >= row.size()) {
       const std::size_t line = row.empty() ? 0 : row.front().line;
       throw input_error(source, line, 0,
-                        detail::cat("expected at least ", c + 1, " fields, got ", row.size()));
+                        crush::detail::cat("expected at least ", c + 1, " fields, got ", row.size()));
     }
     return parse_number<T>(row[c]);
   }
@@ -80,16 +80,16 @@ struct csv_table {
     errno = 0;
     const long double v = std::strtold(buf.c_str(), &end);
     if (end != buf.c_str() + buf.size())
-      throw input_error(source, f.line, f.column, detail::cat("expected a number, got '", buf, "'"));
+      throw input_error(source, f.line, f.column, crush::detail::cat("expected a number, got '", buf, "'"));
     if (errno == ERANGE)
-      throw input_error(source, f.line, f.column, detail::cat("number out of range: '", buf, "'"));
+      throw input_error(source, f.line, f.column, crush::detail::cat("number out of range: '", buf, "'"));
     const T out = static_cast<T>(v);
     if (std::isfinite(v) && !std::isfinite(out))
       throw input_error(source, f.line, f.column,
-                        detail::cat("number '", buf, "' overflows the scalar type"));
+                        crush::detail::cat("number '", buf, "' overflows the scalar type"));
     if (v != 0.0L && out == T(0))
       throw input_error(source, f.line, f.column,
-                        detail::cat("number '", buf, "' underflows the scalar type to 0"));
+                        crush::detail::cat("number '", buf, "' underflows the scalar type to 0"));
     return out;
   }
 };

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <crush/agglomerate/agglomerate.hpp>
+#include <crush/contact/concepts.hpp>
 #include <crush/contact/failure.hpp>
 #include <crush/contact/kinematics.hpp>
 #include <crush/contact/linear_friction.hpp>
@@ -44,13 +45,13 @@ struct break_event {
 };
 
 /// Physical parameters of a scene.
-template <std::floating_point T, class BondLaw, class ContactLaw>
+template <std::floating_point T, class Bond, class Contact>
 struct scene_parameters {
   material<T> spheres{};                    // sub-sphere material
   T platen_young = T(1e12);                 // Pa; +inf for perfectly rigid platens
   T platen_friction_angle = T(0);           // rad; used when platen_friction is on
-  typename BondLaw::params_type bond{};     // bond law parameters
-  typename ContactLaw::params_type contact{};  // unbonded contact law parameters
+  typename Bond::params_type bond{};     // bond law parameters
+  typename Contact::params_type contact{};  // unbonded contact law parameters
   vec3<T> gravity{T(0), T(0), T(-9.81)};    // m/s^2; used when gravity is on
   T verlet_skin = T(0.3);                   // fraction of the smallest radius
 
@@ -97,21 +98,23 @@ struct particle_state {
   }
 };
 
-/// The scene. BondLaw and ContactLaw are pair laws (crush/contact); Criterion decides breaks.
-template <std::floating_point T, scene_features Features, class BondLaw, class Criterion,
-          class ContactLaw = linear_friction<T>>
+/// The scene. Bond and Contact are pair laws (crush/contact); Criterion decides breaks.
+template <std::floating_point T, scene_features Features, class Bond, class Criterion,
+          class Contact = linear_friction<T>>
 class scene {
  public:
   using value_type = T;
-  using bond_law = BondLaw;
-  using contact_law = ContactLaw;
+  using bond_law = Bond;
+  using contact_law = Contact;
   using criterion_type = Criterion;
-  using parameters = scene_parameters<T, BondLaw, ContactLaw>;
+  using parameters = scene_parameters<T, Bond, Contact>;
   static constexpr scene_features features = Features;
 
-  static_assert(std::is_same_v<typename BondLaw::value_type, T>, "bond law scalar must match the scene's");
+  static_assert(crush::BondLaw<Bond>, "the bond law must satisfy crush::BondLaw (crush/contact/concepts.hpp)");
+  static_assert(crush::ContactLaw<Contact>, "the contact law must satisfy crush::ContactLaw (crush/contact/concepts.hpp)");
+  static_assert(std::is_same_v<typename Bond::value_type, T>, "bond law scalar must match the scene's");
   static_assert(FailureCriterion<Criterion, T>, "Criterion must satisfy crush::FailureCriterion");
-  static constexpr bool orientations = detail::needs_orientation<BondLaw>();
+  static constexpr bool orientations = detail::needs_orientation<Bond>();
   static_assert(!orientations || Features.rotations,
                 "a bond law with moments needs a scene with rotations (scene_features::rotations)");
   using particles_type = particle_state<T, Features.rotations, orientations>;
@@ -176,19 +179,6 @@ class scene {
   /// Original bond index of each active bond, and its two spheres.
   const std::vector<std::uint32_t>& active_bond_ids() const noexcept { return bid_; }
 
-  /// Stiffness sum per sphere (N/m): sum of kn and ks of its bonds and contacts and platens;
-  /// the bound of the stability limit (Gershgorin).
-  std::vector<T> stiffness_sums() const {
-    std::vector<T> k(p_.size(), T(0));
-    for (std::size_t b = 0; b < bi_.size(); ++b) {
-      const T kb = std::max(bonds_[b].kn, bonds_[b].ks);
-      k[bi_[b]] += kb;
-      k[bj_[b]] += kb;
-    }
-    for (std::size_t s = 0; s < p_.size(); ++s) k[s] += T(2) * platen_kn_[s];
-    return k;
-  }
-
   /// Calls pair(i, j, n, kn, ks, kr, ktw, arm1, arm2) for every active bond and unbonded contact,
   /// and platen(s, kn) for every sphere within `platen_reach` of a platen: the springs of the
   /// linearised scene (for stability limits and linear solvers).
@@ -199,15 +189,9 @@ class scene {
       const vec3<T> d = p_.separation(i, j);
       const T dist = d.norm();
       const T ov = p_.radius[i] + p_.radius[j] - dist;
-      T kr = T(0), ktw = T(0);
-      if constexpr (BondLaw::has_moments) {
-        if (!bstate_[b].cohesion_broken) {
-          kr = bonds_[b].kr;
-          ktw = bonds_[b].ktw;
-        }
-      }
-      pair(i, j, vec3<T>(d / dist), bonds_[b].kn, bonds_[b].ks, kr, ktw,
-           p_.radius[i] - T(0.5) * ov, p_.radius[j] - T(0.5) * ov);
+      const pair_stiffness<T> k = Bond::stiffness(bonds_[b], bstate_[b]);
+      pair(i, j, vec3<T>(d / dist), k.kn, k.ks, k.kr, k.ktw, p_.radius[i] - T(0.5) * ov,
+           p_.radius[j] - T(0.5) * ov);
     }
     if constexpr (Features.unbonded_contacts) {
       for (std::size_t c = 0; c < ci_.size(); ++c) {
@@ -216,8 +200,9 @@ class scene {
         const vec3<T> d = p_.separation(i, j);
         const T dist = d.norm();
         const T ov = p_.radius[i] + p_.radius[j] - dist;
-        pair(i, j, vec3<T>(d / dist), contacts_[c].kn, contacts_[c].ks, T(0), T(0),
-             p_.radius[i] - T(0.5) * ov, p_.radius[j] - T(0.5) * ov);
+        const pair_stiffness<T> k = Contact::stiffness(contacts_[c], cstate_[c], ov);
+        pair(i, j, vec3<T>(d / dist), k.kn, k.ks, T(0), T(0), p_.radius[i] - T(0.5) * ov,
+             p_.radius[j] - T(0.5) * ov);
       }
     }
     for (std::size_t s = 0; s < p_.size(); ++s) {
@@ -227,8 +212,8 @@ class scene {
   }
 
   /// The bond constants and history (read-only) of active bond b.
-  const typename BondLaw::bond_type& bond(std::size_t b) const noexcept { return bonds_[b]; }
-  const typename BondLaw::state_type& bond_state(std::size_t b) const noexcept { return bstate_[b]; }
+  const typename Bond::bond_type& bond(std::size_t b) const noexcept { return bonds_[b]; }
+  const typename Bond::state_type& bond_state(std::size_t b) const noexcept { return bstate_[b]; }
   std::uint32_t bond_i(std::size_t b) const noexcept { return bi_[b]; }
   std::uint32_t bond_j(std::size_t b) const noexcept { return bj_[b]; }
 
@@ -256,12 +241,12 @@ class scene {
     T e = T(0);
     for (std::size_t b = 0; b < bi_.size(); ++b) {
       const T ov = p_.radius[bi_[b]] + p_.radius[bj_[b]] - p_.separation(bi_[b], bj_[b]).norm();
-      e += BondLaw::elastic_energy(bonds_[b], bstate_[b], ov);
+      e += Bond::elastic_energy(bonds_[b], bstate_[b], ov);
     }
     if constexpr (Features.unbonded_contacts) {
       for (std::size_t c = 0; c < ci_.size(); ++c) {
         const T ov = p_.radius[ci_[c]] + p_.radius[cj_[c]] - p_.separation(ci_[c], cj_[c]).norm();
-        e += ContactLaw::elastic_energy(contacts_[c], cstate_[c], ov);
+        e += Contact::elastic_energy(contacts_[c], cstate_[c], ov);
       }
     }
     for (std::size_t s = 0; s < p_.size(); ++s) {
@@ -357,9 +342,9 @@ class scene {
       bj_[b] = j;
       bid_[b] = static_cast<std::uint32_t>(b);
       bd0_[b] = p_.x0[j] - p_.x0[i];
-      bonds_[b] = BondLaw::make_bond(params_.spheres, g.radii[i], params_.spheres, g.radii[j],
+      bonds_[b] = Bond::make_bond(params_.spheres, g.radii[i], params_.spheres, g.radii[j],
                                      st.normal[b], st.shear[b], params_.bond);
-      bstate_[b] = BondLaw::make_state(kinematics(i, j, bd0_[b]), params_.bond);
+      bstate_[b] = Bond::make_state(kinematics(i, j, bd0_[b]), params_.bond);
     }
     intact_ = nb;
     new_breaks_.reserve(nb);
@@ -398,7 +383,7 @@ class scene {
       const std::uint32_t i = bi_[b];
       const std::uint32_t j = bj_[b];
       const pair_response<T> r =
-          BondLaw::step(params_.bond, bonds_[b], bstate_[b], kinematics(i, j, bd0_[b]), dt, criterion_);
+          Bond::step(params_.bond, bonds_[b], bstate_[b], kinematics(i, j, bd0_[b]), dt, criterion_);
       if (r.broke != failure_mode::intact) {
         new_breaks_.push_back({bid_[b], step_, r.broke, T(0.5) * (p_.position(i) + p_.position(j))});
         intact_mask_[bid_[b]] = 0;
@@ -466,8 +451,8 @@ class scene {
     for (std::size_t s = 0; s < p_.size(); ++s) x[s] = p_.position(s);
     find_close_pairs(x, p_.radius, skin_, pairs);
     std::vector<std::uint32_t> ni, nj;
-    std::vector<typename ContactLaw::contact_type> nc;
-    std::vector<typename ContactLaw::state_type> ns;
+    std::vector<typename Contact::contact_type> nc;
+    std::vector<typename Contact::state_type> ns;
     std::vector<std::uint8_t> nactive;
     ni.reserve(pairs.size());
     std::size_t old = 0;
@@ -483,9 +468,9 @@ class scene {
         ns.push_back(cstate_[old]);
         nactive.push_back(cactive_[old]);
       } else {
-        nc.push_back(ContactLaw::make_contact(params_.spheres, p_.radius[i], params_.spheres,
+        nc.push_back(Contact::make_contact(params_.spheres, p_.radius[i], params_.spheres,
                                               p_.radius[j], params_.contact));
-        ns.push_back(ContactLaw::make_state(kinematics(i, j, p_.x0[j] - p_.x0[i])));
+        ns.push_back(Contact::make_state(kinematics(i, j, p_.x0[j] - p_.x0[i])));
         nactive.push_back(0);
       }
     }
@@ -515,10 +500,10 @@ class scene {
       }
       const pair_kinematics<T> k = kinematics(i, j, d0);
       if (!cactive_[c]) {  // a new contact starts with the current normal and no shear force
-        cstate_[c] = ContactLaw::make_state(k);
+        cstate_[c] = Contact::make_state(k);
         cactive_[c] = 1;
       }
-      const pair_response<T> r = ContactLaw::step(params_.contact, contacts_[c], cstate_[c], k, dt);
+      const pair_response<T> r = Contact::step(params_.contact, contacts_[c], cstate_[c], k, dt);
       if (r.remove) {
         cactive_[c] = 0;
         continue;
@@ -565,7 +550,9 @@ class scene {
 
   // Tangential spring at a platen whose outward normal (into the grain) is side * z; the platens
   // do not move sideways, so the slip is the sphere's contact-point velocity in the plane.
-  void platen_shear(std::size_t s, T fn, T r, T side, vec3<T>& fs, T dt) {
+  void platen_shear(std::size_t s, T fn, T r, T side, vec3<T>& fs, T dt)
+    requires(Features.platen_friction)
+  {
     const vec3<T> n(T(0), T(0), side);  // from the platen into the sphere
     vec3<T> vc = p_.v[s];
     if constexpr (Features.rotations) vc += p_.w[s].cross(-r * n);
@@ -588,8 +575,8 @@ class scene {
   // active bonds (structure of arrays)
   std::vector<std::uint32_t> bi_, bj_, bid_;
   std::vector<vec3<T>> bd0_;  // m, x0[j] - x0[i]
-  std::vector<typename BondLaw::bond_type> bonds_;
-  std::vector<typename BondLaw::state_type> bstate_;
+  std::vector<typename Bond::bond_type> bonds_;
+  std::vector<typename Bond::state_type> bstate_;
   std::vector<std::uint8_t> intact_mask_;
   std::size_t bond_count0_ = 0;
   std::size_t intact_ = 0;
@@ -599,8 +586,8 @@ class scene {
 
   // unbonded contact candidates
   std::vector<std::uint32_t> ci_, cj_;
-  std::vector<typename ContactLaw::contact_type> contacts_;
-  std::vector<typename ContactLaw::state_type> cstate_;
+  std::vector<typename Contact::contact_type> contacts_;
+  std::vector<typename Contact::state_type> cstate_;
   std::vector<std::uint8_t> cactive_;
   std::vector<vec3<T>> u_at_build_;
   bool contacts_dirty_ = true;

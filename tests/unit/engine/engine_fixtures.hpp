@@ -2,6 +2,9 @@
 #pragma once
 
 #include <crush/agglomerate/agglomerate.hpp>
+#include <crush/agglomerate/bonds.hpp>
+#include <crush/agglomerate/packing.hpp>
+#include <crush/agglomerate/shapes.hpp>
 #include <crush/strength/bond_strengths.hpp>
 
 #include <algorithm>
@@ -56,6 +59,18 @@ agglomerate<T> cubic_block(int nx, int ny, int nz, T r) {
       }
   std::sort(g.bonds.begin(), g.bonds.end(), [](auto a, auto b) { return a.i < b.i || (a.i == b.i && a.j < b.j); });
   g.bond_length.assign(g.bonds.size(), 2 * r);
+  return g;
+}
+
+/// A small random grain: 60 sub-spheres packed in a 0.3 mm sphere, bonded at YADE's
+/// interaction factor 1.1.
+template <class T>
+agglomerate<T> small_grain(std::uint64_t seed = 7) {
+  packing_options<T> o;
+  o.count = 60;
+  o.seed = seed;
+  auto g = pack(sphere_shape<T>(T(3e-4)), o).grain;
+  detect_bonds(g, bond_rule<T>::interaction_factor(T(1.1)));
   return g;
 }
 
