@@ -21,6 +21,7 @@ option(CRUSH_BUILD_TESTS "Build the crush test suite" ${PROJECT_IS_TOP_LEVEL})
 option(CRUSH_BUILD_EXAMPLES "Build the examples and the crush command-line program" ${PROJECT_IS_TOP_LEVEL})
 option(CRUSH_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(CRUSH_BUILD_MPI "Build the MPI campaign driver (needs an MPI implementation)" OFF)
+option(CRUSH_NATIVE "Compile crush's own programs with -march=native (benchmarks)" OFF)
 option(CRUSH_SANITIZED "This build runs under a sanitizer: long tests are shortened or skipped" OFF)
 option(CRUSH_WARNINGS_AS_ERRORS "Treat warnings as errors in crush's own targets" ${PROJECT_IS_TOP_LEVEL})
 

@@ -38,13 +38,20 @@ struct pair_geometry {
   vec3<T> relative_velocity; // m/s, YADE's incident velocity v12 (before removing its normal part)
 };
 
+/// |d|, written out so that every path (scalar laws, batched loops, bond creation) rounds it the
+/// same way: a force-free bond then starts at exactly zero force in float as in double.
+template <std::floating_point T>
+inline T pair_distance(const vec3<T>& d) noexcept {
+  return std::sqrt(d.x() * d.x() + d.y() * d.y() + d.z() * d.z());
+}
+
 /// Computes the pair geometry from the kinematics and last step's normal (YADE
 /// Ig2_Sphere_Sphere_ScGeom::go + ScGeom::precompute + getIncidentVel(avoidGranularRatcheting)).
 template <std::floating_point T>
 inline pair_geometry<T> compute_pair_geometry(const pair_kinematics<T>& k, const vec3<T>& old_normal,
                                               T dt) noexcept {
   pair_geometry<T> g;
-  g.distance = k.d.norm();
+  g.distance = pair_distance(k.d);
   g.normal = k.d * (T(1) / g.distance);
   g.overlap = k.r1 + k.r2 - g.distance;
   // ScGeom::precompute: the axes use the previous normal, then the normal is updated.

@@ -70,8 +70,8 @@ struct parallel_bond {
   /// The beam is made unloaded in the current configuration (incremental law: force-free).
   static state_type make_state(const pair_kinematics<T>& k, const params_type& = {}) noexcept {
     state_type s;
-    const T dist = k.d.norm();
-    s.normal = k.d / dist;
+    const T dist = pair_distance(k.d);
+    s.normal = k.d * (T(1) / dist);
     s.overlap = k.r1 + k.r2 - dist;
     return s;
   }

@@ -77,8 +77,8 @@ struct yade_cohesive {
   /// one, so bonding moves nothing (DESIGN.md 3, item 5); stock YADE keeps unp = 0.
   static state_type make_state(const pair_kinematics<T>& k, const params_type& p = {}) noexcept {
     state_type s;
-    const T dist = k.d.norm();
-    s.normal = k.d / dist;
+    const T dist = pair_distance(k.d);
+    s.normal = k.d * (T(1) / dist);
     s.unp = p.reference == bond_reference::force_free ? k.r1 + k.r2 - dist : T(0);
     return s;
   }

@@ -52,6 +52,30 @@ inline void damp_midstep(vec3<T>& a, const vec3<T>& v, T lambda, T dt) noexcept 
   for (int k = 0; k < 3; ++k) a[k] *= T(1) - lambda * sign(a[k] * (v[k] + T(0.5) * dt * a[k]));
 }
 
+/// Leapfrog kick and drift of n bodies with 3 components each (flat arrays, so the loop is
+/// vectorised): a = f / m, YADE's mid-step damping, v += a dt, x += v dt.
+template <class T>
+inline void kick_drift_midstep(std::size_t n, const T* __restrict f, const T* __restrict inv_m, T* __restrict v,
+                               T* __restrict x, T lambda, T dt) noexcept {
+  for (std::size_t k = 0; k < 3 * n; ++k) {
+    T a = f[k] * inv_m[k / 3];
+    a *= T(1) - lambda * sign(a * (v[k] + T(0.5) * dt * a));
+    v[k] += dt * a;
+    x[k] += dt * v[k];
+  }
+}
+
+/// The kick alone (angular velocities: orientations are advanced apart, when needed).
+template <class T>
+inline void kick_midstep(std::size_t n, const T* __restrict t, const T* __restrict inv_i, T* __restrict w,
+                         T lambda, T dt) noexcept {
+  for (std::size_t k = 0; k < 3 * n; ++k) {
+    T a = t[k] * inv_i[k / 3];
+    a *= T(1) - lambda * sign(a * (w[k] + T(0.5) * dt * a));
+    w[k] += dt * a;
+  }
+}
+
 /// The same rule with the current velocity (velocity Verlet, symplectic Euler).
 template <class T>
 inline void damp_current(vec3<T>& a, const vec3<T>& v, T lambda) noexcept {
@@ -85,17 +109,9 @@ struct leapfrog {
     scene.compute_forces(dt);
     auto& p = scene.particles();
     const T lambda = static_cast<T>(damping.coefficient());
-    for (std::size_t s = 0; s < p.size(); ++s) {
-      vec3<T> a = p.f[s] * p.inv_mass[s];
-      if (lambda != T(0)) detail::damp_midstep(a, p.v[s], lambda, dt);
-      p.v[s] += dt * a;
-      p.u[s] += dt * p.v[s];
-      if constexpr (Scene::features.rotations) {
-        vec3<T> aw = p.torque[s] * p.inv_inertia[s];
-        if (lambda != T(0)) detail::damp_midstep(aw, p.w[s], lambda, dt);
-        p.w[s] += dt * aw;
-      }
-    }
+    detail::kick_drift_midstep(p.size(), p.f[0].data(), p.inv_mass.data(), p.v[0].data(), p.u[0].data(), lambda, dt);
+    if constexpr (Scene::features.rotations)
+      detail::kick_midstep(p.size(), p.torque[0].data(), p.inv_inertia.data(), p.w[0].data(), lambda, dt);
     detail::rotate_orientations(p, dt);
     scene.drift_platens(dt);
     scene.advance_step_counter();

@@ -11,8 +11,10 @@
 #include <crush/contact/yade_cohesive.hpp>
 #include <crush/core/error.hpp>
 #include <crush/core/vec3.hpp>
+#include <crush/solve/bond_set.hpp>
 #include <crush/solve/features.hpp>
 #include <crush/solve/neighbors.hpp>
+#include <crush/solve/yade_cohesive_batch.hpp>
 #include <crush/strength/bond_strengths.hpp>
 
 #include <algorithm>
@@ -165,7 +167,7 @@ class scene {
 
   std::size_t bond_count_initial() const noexcept { return bond_count0_; }
   std::size_t bonds_intact() const noexcept { return intact_; }
-  std::size_t bonds_active() const noexcept { return bi_.size(); }  // intact + sliding ones
+  std::size_t bonds_active() const noexcept { return bonds_.size(); }  // intact + sliding ones
   std::size_t contacts_active() const noexcept { return contacts_active_; }
   std::uint64_t step_count() const noexcept { return step_; }
   void advance_step_counter() noexcept { ++step_; }
@@ -176,20 +178,20 @@ class scene {
   /// Intact state of every original bond (for fragments and VTK output).
   const std::vector<std::uint8_t>& bond_intact_mask() const noexcept { return intact_mask_; }
 
-  /// Original bond index of each active bond, and its two spheres.
-  const std::vector<std::uint32_t>& active_bond_ids() const noexcept { return bid_; }
+  /// The active bonds (intact ones and those left sliding by a shear break).
+  const bond_set_for<Bond>& bonds() const noexcept { return bonds_; }
 
   /// Calls pair(i, j, n, kn, ks, kr, ktw, arm1, arm2) for every active bond and unbonded contact,
   /// and platen(s, kn) for every sphere within `platen_reach` of a platen: the springs of the
   /// linearised scene (for stability limits and linear solvers).
   template <class PairFn, class PlatenFn>
   void for_each_linear_spring(PairFn&& pair, PlatenFn&& platen, T platen_reach) const {
-    for (std::size_t b = 0; b < bi_.size(); ++b) {
-      const std::uint32_t i = bi_[b], j = bj_[b];
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+      const std::uint32_t i = bonds_.i(b), j = bonds_.j(b);
       const vec3<T> d = p_.separation(i, j);
       const T dist = d.norm();
       const T ov = p_.radius[i] + p_.radius[j] - dist;
-      const pair_stiffness<T> k = Bond::stiffness(bonds_[b], bstate_[b]);
+      const pair_stiffness<T> k = Bond::stiffness(bonds_.constants(b), bonds_.state(b));
       pair(i, j, vec3<T>(d / dist), k.kn, k.ks, k.kr, k.ktw, p_.radius[i] - T(0.5) * ov,
            p_.radius[j] - T(0.5) * ov);
     }
@@ -211,11 +213,6 @@ class scene {
     }
   }
 
-  /// The bond constants and history (read-only) of active bond b.
-  const typename Bond::bond_type& bond(std::size_t b) const noexcept { return bonds_[b]; }
-  const typename Bond::state_type& bond_state(std::size_t b) const noexcept { return bstate_[b]; }
-  std::uint32_t bond_i(std::size_t b) const noexcept { return bi_[b]; }
-  std::uint32_t bond_j(std::size_t b) const noexcept { return bj_[b]; }
 
   // ---- forces -------------------------------------------------------------------------------
 
@@ -239,9 +236,10 @@ class scene {
   /// Total elastic energy in bonds, contacts and platen contacts (J).
   T elastic_energy() const {
     T e = T(0);
-    for (std::size_t b = 0; b < bi_.size(); ++b) {
-      const T ov = p_.radius[bi_[b]] + p_.radius[bj_[b]] - p_.separation(bi_[b], bj_[b]).norm();
-      e += Bond::elastic_energy(bonds_[b], bstate_[b], ov);
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+      const std::uint32_t i = bonds_.i(b), j = bonds_.j(b);
+      const T ov = p_.radius[i] + p_.radius[j] - pair_distance(p_.separation(i, j));
+      e += Bond::elastic_energy(bonds_.constants(b), bonds_.state(b), ov);
     }
     if constexpr (Features.unbonded_contacts) {
       for (std::size_t c = 0; c < ci_.size(); ++c) {
@@ -272,7 +270,7 @@ class scene {
   /// since the last build (or a bond was removed). Called by the solvers once per step.
   void update_neighbors() {
     if constexpr (Features.unbonded_contacts) {
-      if (contacts_dirty_ || max_displacement_since_build() > T(0.5) * skin_) rebuild_contacts();
+      if (contacts_dirty_ || max_squared_displacement_since_build() > T(0.25) * skin_ * skin_) rebuild_contacts();
     }
   }
 
@@ -329,26 +327,29 @@ class scene {
   void init_bonds(const agglomerate<T>& g, const bond_strengths<T>& st) {
     const std::size_t nb = g.bond_count();
     bond_count0_ = nb;
-    bi_.resize(nb);
-    bj_.resize(nb);
-    bid_.resize(nb);
-    bd0_.resize(nb);
-    bonds_.resize(nb);
-    bstate_.resize(nb);
+    bonds_.reserve(nb);
     intact_mask_.assign(nb, 1);
     for (std::size_t b = 0; b < nb; ++b) {
       const auto [i, j] = g.bonds[b];
-      bi_[b] = i;
-      bj_[b] = j;
-      bid_[b] = static_cast<std::uint32_t>(b);
-      bd0_[b] = p_.x0[j] - p_.x0[i];
-      bonds_[b] = Bond::make_bond(params_.spheres, g.radii[i], params_.spheres, g.radii[j],
-                                     st.normal[b], st.shear[b], params_.bond);
-      bstate_[b] = Bond::make_state(kinematics(i, j, bd0_[b]), params_.bond);
+      const vec3<T> d0 = p_.x0[j] - p_.x0[i];
+      bonds_.push(i, j, static_cast<std::uint32_t>(b), d0,
+                  Bond::make_bond(params_.spheres, g.radii[i], params_.spheres, g.radii[j], st.normal[b],
+                                  st.shear[b], params_.bond),
+                  Bond::make_state(kinematics(i, j, d0), params_.bond), g.radii[i], g.radii[j]);
     }
     intact_ = nb;
     new_breaks_.reserve(nb);
     removals_.reserve(nb);
+  }
+
+  sphere_view<T> view() const noexcept {
+    sphere_view<T> v;
+    v.u = p_.u.empty() ? nullptr : p_.u[0].data();
+    v.v = p_.v.empty() ? nullptr : p_.v[0].data();
+    if constexpr (Features.rotations) v.w = p_.w.empty() ? nullptr : p_.w[0].data();
+    v.radius = p_.radius.data();
+    if constexpr (orientations) v.q = p_.q.data();
+    return v;
   }
 
   void init_platens() {
@@ -378,20 +379,19 @@ class scene {
   }
 
   void bond_forces(T dt) {
-    const std::size_t nb = bi_.size();
-    for (std::size_t b = 0; b < nb; ++b) {
-      const std::uint32_t i = bi_[b];
-      const std::uint32_t j = bj_[b];
-      const pair_response<T> r =
-          Bond::step(params_.bond, bonds_[b], bstate_[b], kinematics(i, j, bd0_[b]), dt, criterion_);
+    force_view<T> out;
+    out.f = p_.f[0].data();
+    if constexpr (Features.rotations) out.t = p_.torque[0].data();
+    bonds_.step_all(params_.bond, view(), dt, criterion_, out, [this](std::size_t b, const pair_response<T>& r) {
+      const std::uint32_t i = bonds_.i(b), j = bonds_.j(b);
       if (r.broke != failure_mode::intact) {
-        new_breaks_.push_back({bid_[b], step_, r.broke, T(0.5) * (p_.position(i) + p_.position(j))});
-        intact_mask_[bid_[b]] = 0;
+        new_breaks_.push_back({bonds_.id(b), step_, r.broke, T(0.5) * (p_.position(i) + p_.position(j))});
+        intact_mask_[bonds_.id(b)] = 0;
         --intact_;
       }
       if (r.remove) {
         removals_.push_back(static_cast<std::uint32_t>(b));
-        continue;
+        return;
       }
       p_.f[i] += r.force1;
       p_.f[j] -= r.force1;
@@ -399,52 +399,30 @@ class scene {
         p_.torque[i] += r.torque1;
         p_.torque[j] += r.torque2;
       }
-    }
+    });
   }
 
   void apply_removals() {
     if (removals_.empty()) return;
-    // Stable compaction keeps the bond order (and so the summation order) deterministic.
-    std::size_t out = 0, next = 0;
-    for (std::size_t b = 0; b < bi_.size(); ++b) {
-      if (next < removals_.size() && removals_[next] == b) {
-        ++next;
-        continue;
-      }
-      if (out != b) {
-        bi_[out] = bi_[b];
-        bj_[out] = bj_[b];
-        bid_[out] = bid_[b];
-        bd0_[out] = bd0_[b];
-        bonds_[out] = bonds_[b];
-        bstate_[out] = bstate_[b];
-      }
-      ++out;
-    }
-    bi_.resize(out);
-    bj_.resize(out);
-    bid_.resize(out);
-    bd0_.resize(out);
-    bonds_.resize(out);
-    bstate_.resize(out);
+    bonds_.compact(removals_);  // keeps the order (and so the summation order) deterministic
     removals_.clear();
     contacts_dirty_ = true;  // the pair may meet again as an unbonded contact
   }
 
   // ---- unbonded contacts (Verlet list of candidate pairs) ------------------------------------
 
-  T max_displacement_since_build() const noexcept {
+  T max_squared_displacement_since_build() const noexcept {
     T m2 = T(0);
     for (std::size_t s = 0; s < p_.size(); ++s) m2 = std::max(m2, (p_.u[s] - u_at_build_[s]).squaredNorm());
-    return std::sqrt(m2);
+    return m2;
   }
 
   void rebuild_contacts() {
     // Candidate pairs: within r1 + r2 + skin, not joined by an active bond.
     std::vector<std::uint64_t> bonded;
-    bonded.reserve(bi_.size());
-    for (std::size_t b = 0; b < bi_.size(); ++b)
-      bonded.push_back((std::uint64_t{bi_[b]} << 32) | bj_[b]);
+    bonded.reserve(bonds_.size());
+    for (std::size_t b = 0; b < bonds_.size(); ++b)
+      bonded.push_back((std::uint64_t{bonds_.i(b)} << 32) | bonds_.j(b));
     std::sort(bonded.begin(), bonded.end());
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
     std::vector<vec3<T>> x(p_.size());
@@ -523,6 +501,21 @@ class scene {
 
   void platen_forces(T dt) {
     T top = T(0), bottom = T(0);
+    if constexpr (!Features.platen_friction) {
+      // Frictionless platens: a branch-free loop (YADE FrictPhys: Fn = kn max(overlap, 0)).
+      const std::size_t n = p_.size();
+      for (std::size_t s = 0; s < n; ++s) {
+        const T fb = platen_kn_[s] * std::max(T(0), bottom_overlap(s));
+        const T ft = platen_kn_[s] * std::max(T(0), top_overlap(s));
+        p_.f[s].z() += fb - ft;
+        bottom += fb;
+        top += ft;
+      }
+      force_top_ = top;
+      force_bottom_ = bottom;
+      (void)dt;
+      return;
+    }
     for (std::size_t s = 0; s < p_.size(); ++s) {
       const T r = p_.radius[s];
       const T ob = bottom_overlap(s);
@@ -572,11 +565,7 @@ class scene {
   T min_radius_ = T(0);
   T skin_ = T(0);
 
-  // active bonds (structure of arrays)
-  std::vector<std::uint32_t> bi_, bj_, bid_;
-  std::vector<vec3<T>> bd0_;  // m, x0[j] - x0[i]
-  std::vector<typename Bond::bond_type> bonds_;
-  std::vector<typename Bond::state_type> bstate_;
+  bond_set_for<Bond> bonds_;  // the active bonds
   std::vector<std::uint8_t> intact_mask_;
   std::size_t bond_count0_ = 0;
   std::size_t intact_ = 0;
