@@ -29,7 +29,7 @@ struct test_recorders {
 
   template <class Scene>
   void on_step(const Scene& scene, const step_info<T>& s) {
-    if (want_curve && s.step % curve_every == 0) curve.on_step(s);
+    if (want_curve) curve.on_step(s);  // curve.every is curve_every (set before the run)
     if (!vtk_dir.empty() && s.step % vtk_every == 0) write_frame(scene, s.step);
   }
   void on_break(const break_info<T>& b) {

@@ -19,6 +19,7 @@ test_result<T> run_recorded_test(const agglomerate<T>& grain, const bond_strengt
     const T cap_time = setup.test.max_strain * test.diameter() / setup.test.velocity;
     rec.curve_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(cap_time / test.time_step() / T(4000)));
   }
+  rec.curve.every = std::max<std::uint64_t>(1, rec.curve_every);
   return test.run(strengths, rec);
 }
 

@@ -1,0 +1,99 @@
+"""crush test: one diametral test from CSV files; outputs, recorders, and errors."""
+import csv
+import json
+import os
+import unittest
+
+from crushcli import DATA_DIR, CrushTestCase, run, run_json
+
+SPHERES = os.path.join(DATA_DIR, "grains", "small60_spheres.csv")
+BONDS = os.path.join(DATA_DIR, "grains", "small60_bonds.csv")
+BONDS_C = os.path.join(DATA_DIR, "grains", "small60_bonds_cohesion.csv")
+FAST = ["--velocity", "0.05", "--max-strain", "0.05"]  # a few thousand steps on this grain
+
+
+class TestCommand(CrushTestCase):
+    def test_json_result(self):
+        r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, "--json")
+        for key in ("peak_force", "sigma", "displacement_at_peak", "bonds_initial", "bonds_broken",
+                    "bonds_broken_tension", "bonds_broken_shear", "fragments", "largest_fragment_fraction",
+                    "steps", "dt", "wall_seconds", "stop_reason"):
+            self.assertIn(key, r)
+        self.assertEqual(r["bonds_initial"], 179)
+        self.assertGreater(r["peak_force"], 0)
+        self.assertAlmostEqual(r["sigma"], r["peak_force"] / r["diameter"] ** 2, delta=1e-9 * r["sigma"])
+        self.assertEqual(r["bonds_broken"], r["bonds_broken_tension"] + r["bonds_broken_shear"])
+        self.assertIn(r["stop_reason"], ("load_path_lost", "displacement_cap"))
+        self.assertEqual(r["strengths"], "rectified-normal")  # the file has no strengths
+
+    def test_same_seed_same_result_other_seed_other_result(self):
+        a = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, "--seed", "4", "--json")
+        b = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, "--seed", "4", "--json")
+        c = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, "--seed", "5", "--json")
+        self.assertEqual(a["peak_force"], b["peak_force"])
+        self.assertNotEqual(a["peak_force"], c["peak_force"])
+
+    def test_strengths_from_file(self):
+        r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS_C, *FAST, "--json")
+        self.assertEqual(r["strengths"], "file")
+        s = run_json("test", "--spheres", SPHERES, "--bonds", BONDS_C, *FAST, "--seed", "1", "--json")
+        self.assertEqual(s["strengths"], "rectified-normal")  # --seed asks for a fresh sample
+
+    def test_recorders(self):
+        curve = os.path.join(self.tmp, "curve.csv")
+        events = os.path.join(self.tmp, "events.csv")
+        vtk = os.path.join(self.tmp, "vtk")
+        r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, "--curve", curve, "--curve-every", "1",
+                     "--events", events, "--vtk-dir", vtk, "--vtk-every", "1000", "--json")
+        with open(curve) as f:
+            rows = list(csv.DictReader(f))
+        for col in ("displacement_m", "force_top_N", "force_bottom_N", "bonds_intact"):
+            self.assertIn(col, rows[0])
+        self.assertEqual(len(rows), r["steps"])  # every step, the last one included
+        peak = max(float(x["force_top_N"]) for x in rows)
+        self.assertAlmostEqual(peak, r["peak_force"], delta=1e-12 * peak)
+        with open(events) as f:
+            ev = list(csv.DictReader(f))
+        self.assertEqual(len(ev), r["bonds_broken"])
+        self.assertTrue(all(e["mode"] in ("tension", "shear") for e in ev))
+        frames = sorted(os.listdir(vtk))
+        self.assertEqual(len(frames), r["vtk_frames"])
+        self.assertGreaterEqual(len(frames), 2)
+        with open(os.path.join(vtk, frames[-1])) as f:
+            self.assertIn("<VTKFile", f.read(200))
+
+    def test_every_solver_failure_and_precision(self):
+        for extra in (["--solver", "verlet"], ["--solver", "euler"], ["--failure", "tension-and-shear"],
+                      ["--failure", "linear-sum"], ["--moments"], ["--precision", "float"],
+                      ["--bond-reference", "yade"], ["--stop-drop", "0"]):
+            r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, *extra, "--json")
+            self.assertGreater(r["peak_force"], 0, extra)
+
+    def test_unbreakable(self):
+        r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, "--unbreakable", "--json")
+        self.assertEqual(r["bonds_broken"], 0)
+        self.assertEqual(r["stop_reason"], "displacement_cap")
+
+    def test_bad_option_values(self):
+        base = ["test", "--spheres", SPHERES, "--bonds", BONDS]
+        self.assertUsageError(base + ["--velocity", "-1"], "platen velocity", "-1")
+        self.assertUsageError(base + ["--solver", "rk4"], "--solver", "rk4")
+        self.assertUsageError(base + ["--damping", "nan"], "damping")
+        self.assertUsageError(base + ["--dt", "1e-6"], "exceeds the stability limit")
+        self.assertUsageError(["test", "--bonds", BONDS], "--spheres")
+
+    def test_bad_files(self):
+        self.assertUsageError(["test", "--spheres", "/nonexistent.csv", "--bonds", BONDS], "/nonexistent.csv",
+                              status=3)
+        bad = os.path.join(self.tmp, "bad_bonds.csv")
+        with open(bad, "w") as f:
+            f.write("i,j\n0,1\n0,999\n")
+        self.assertUsageError(["test", "--spheres", SPHERES, "--bonds", bad], "bad_bonds.csv:3", status=3)
+        half = os.path.join(self.tmp, "half_bonds.csv")
+        with open(half, "w") as f:  # bonds that leave the grain in two pieces
+            f.write("i,j\n0,5\n")
+        self.assertUsageError(["test", "--spheres", SPHERES, "--bonds", half], "connected", status=2)
+
+
+if __name__ == "__main__":
+    unittest.main()
