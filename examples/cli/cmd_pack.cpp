@@ -145,7 +145,7 @@ int run_pack(const S& shape, const pack_args& a, const std::string& shape_name) 
               << p.report.max_overlap / p.report.mean_radius << " R (negative: smallest gap)\n"
               << "bonds: " << b.n_bonds << ", coordination " << b.coordination << ", "
               << (b.connected ? "connected" : "NOT connected: " + std::to_string(b.n_fragments) + " fragments, " +
-                                                  std::to_string(b.unbonded) + " sub-spheres without a bond")
+                                                  std::to_string(b.unbonded) + " sub-sphere(s) without a bond")
               << "\nwrote " << dir << "spheres.csv, bonds.csv, agglomerate.vtp (" << seconds << " s)\n";
   }
   return success;
