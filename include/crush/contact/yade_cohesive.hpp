@@ -97,6 +97,13 @@ struct yade_cohesive {
   }
   static bool intact(const state_type& s) noexcept { return !s.cohesion_broken; }
 
+  /// YADE SetBreakingState: the bond becomes a cohesionless frictional contact.
+  static void lose_cohesion(bond_type& b, state_type& s) noexcept {
+    s.cohesion_broken = true;
+    b.normal_adhesion = T(0);
+    b.shear_adhesion = T(0);
+  }
+
   /// One step of one bond: YADE Law2_ScGeom6D_CohFrictPhys_CohesionMoment::go with fragile bonds,
   /// the failure decided by `criterion` (tension_or_shear reproduces YADE).
   template <class Criterion>
@@ -134,9 +141,7 @@ struct yade_cohesive {
       }
       if (mode == failure_mode::shear) {  // YADE SetBreakingState: cohesion lost, friction stays
         r.broke = failure_mode::shear;
-        s.cohesion_broken = true;
-        b.normal_adhesion = T(0);
-        b.shear_adhesion = T(0);
+        lose_cohesion(b, s);
         max_fs = std::max(T(0), fn * p.tan_friction);
       } else if (-fn > b.normal_adhesion) {
         // Intact beyond its tensile capacity (a criterion that needs more than tension, e.g.

@@ -48,6 +48,7 @@ class generic_bond_set {
   const vec3<T>& d0(std::size_t b) const noexcept { return d0_[b]; }
   bond_type constants(std::size_t b) const noexcept { return c_[b]; }
   state_type state(std::size_t b) const noexcept { return s_[b]; }
+  void set(std::size_t b, const bond_type& c, const state_type& s) noexcept { c_[b] = c, s_[b] = s; }
 
   void reserve(std::size_t n) {
     i_.reserve(n), j_.reserve(n), id_.reserve(n), d0_.reserve(n), c_.reserve(n), s_.reserve(n);

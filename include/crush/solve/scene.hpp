@@ -28,6 +28,18 @@
 namespace crush {
 
 namespace detail {
+/// The strengths of a bond's constants, whatever the law calls them.
+template <class C>
+auto tension_capacity(const C& c) {
+  if constexpr (requires { c.normal_adhesion; }) return c.normal_adhesion;
+  else return c.sigma_c;
+}
+template <class C>
+auto shear_capacity(const C& c) {
+  if constexpr (requires { c.shear_adhesion; }) return c.shear_adhesion;
+  else return c.tau_c;
+}
+
 template <class L>
 constexpr bool needs_orientation() {
   if constexpr (requires { L::needs_orientation; })
@@ -172,8 +184,15 @@ class scene {
   std::uint64_t step_count() const noexcept { return step_; }
   void advance_step_counter() noexcept { ++step_; }
 
-  /// Breaks of the last compute_forces (cleared at its start).
+  /// Breaks since the last clear_new_breaks() (a solver may call compute_forces several times
+  /// per loading step; the fixture reads and clears them once per step).
   const std::vector<break_event<T>>& new_breaks() const noexcept { return new_breaks_; }
+  void clear_new_breaks() noexcept { new_breaks_.clear(); }
+
+  /// With breakage off, compute_forces applies no failure criterion (bonds hold whatever they
+  /// carry): quasi-static solvers relax to equilibrium first and test the bonds there.
+  void set_breakage(bool on) noexcept { breakage_ = on; }
+  bool breakage() const noexcept { return breakage_; }
 
   /// Intact state of every original bond (for fragments and VTK output).
   const std::vector<std::uint8_t>& bond_intact_mask() const noexcept { return intact_mask_; }
@@ -220,7 +239,6 @@ class scene {
   /// ForceResetter + InteractionLoop): bonds, unbonded contacts, platens, gravity. Bonds that
   /// break are queued during the loop and removed after it.
   void compute_forces(T dt) {
-    new_breaks_.clear();
     for (auto& f : p_.f) f.setZero();
     if constexpr (Features.rotations)
       for (auto& t : p_.torque) t.setZero();
@@ -231,6 +249,44 @@ class scene {
     if constexpr (Features.gravity)
       for (std::size_t s = 0; s < p_.size(); ++s) p_.f[s] += p_.mass[s] * params_.gravity;
     apply_removals();
+  }
+
+  /// Breaks now every bond that the criterion breaks under an infinitesimal demand: the flaws
+  /// (zero strength). An explicit run breaks them within nanometres of platen travel at any
+  /// speed (the loading wave puts every bond in tension or shear for an instant; docs/engine.md,
+  /// "Flaws at the onset"); a quasi-static solver does it here to reproduce that. A bond that
+  /// fails in shear keeps its frictional contact when the law can (YADE), else it is removed.
+  /// Returns the number broken.
+  std::size_t break_onset_flaws() {
+    const T eps = std::numeric_limits<T>::denorm_min();
+    std::vector<std::uint32_t> gone;
+    std::size_t count = 0;
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+      auto c = bonds_.constants(b);
+      auto st = bonds_.state(b);
+      if (!Bond::intact(st)) continue;
+      const bond_demand<T> probe{eps, detail::tension_capacity(c), eps, detail::shear_capacity(c)};
+      const failure_mode mode = criterion_(probe);
+      if (mode == failure_mode::intact) continue;
+      const std::uint32_t i = bonds_.i(b), j = bonds_.j(b);
+      new_breaks_.push_back({bonds_.id(b), step_, mode, T(0.5) * (p_.position(i) + p_.position(j))});
+      intact_mask_[bonds_.id(b)] = 0;
+      --intact_;
+      ++count;
+      if constexpr (requires { Bond::lose_cohesion(c, st); }) {
+        if (mode == failure_mode::shear) {
+          Bond::lose_cohesion(c, st);
+          bonds_.set(b, c, st);
+          continue;
+        }
+      }
+      gone.push_back(static_cast<std::uint32_t>(b));
+    }
+    if (!gone.empty()) {
+      bonds_.compact(gone);
+      contacts_dirty_ = true;
+    }
+    return count;
   }
 
   /// Total elastic energy in bonds, contacts and platen contacts (J).
@@ -382,7 +438,7 @@ class scene {
     force_view<T> out;
     out.f = p_.f[0].data();
     if constexpr (Features.rotations) out.t = p_.torque[0].data();
-    bonds_.step_all(params_.bond, view(), dt, criterion_, out, [this](std::size_t b, const pair_response<T>& r) {
+    auto sink = [this](std::size_t b, const pair_response<T>& r) {
       const std::uint32_t i = bonds_.i(b), j = bonds_.j(b);
       if (r.broke != failure_mode::intact) {
         new_breaks_.push_back({bonds_.id(b), step_, r.broke, T(0.5) * (p_.position(i) + p_.position(j))});
@@ -399,7 +455,9 @@ class scene {
         p_.torque[i] += r.torque1;
         p_.torque[j] += r.torque2;
       }
-    });
+    };
+    if (breakage_) bonds_.step_all(params_.bond, view(), dt, criterion_, out, sink);
+    else bonds_.step_all(params_.bond, view(), dt, unbreakable{}, out, sink);
   }
 
   void apply_removals() {
@@ -572,6 +630,7 @@ class scene {
   std::vector<std::uint32_t> removals_;
   std::vector<break_event<T>> new_breaks_;
   std::uint64_t step_ = 0;
+  bool breakage_ = true;
 
   // unbonded contact candidates
   std::vector<std::uint32_t> ci_, cj_;

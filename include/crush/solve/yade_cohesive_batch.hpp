@@ -43,6 +43,8 @@ class yade_cohesive_batch_set {
     return s;
   }
 
+  void set(std::size_t b, const bond_type& c, const state_type& s) noexcept { store(b, c, s); }
+
   void reserve(std::size_t n) {
     for (auto* v : {&i_, &j_, &id_}) v->reserve(n);
     for (auto* v : columns()) v->reserve(n);

@@ -1,0 +1,214 @@
+// crush/solve/fire.hpp: quasi-static loading by FIRE relaxation (Bitzek, Koskinen, Gähler,
+// Moseler & Gumbsch 2006, "Structural relaxation made simple", PRL 97:170201): move the platen by
+// an increment, relax to a force tolerance without breaking bonds, break every overloaded bond at
+// that equilibrium, relax again at the same displacement until none is overloaded (the
+// avalanche), next increment. Rate-free; keeps the full nonlinear scene (contacts, friction).
+#pragma once
+
+#include <crush/core/error.hpp>
+#include <crush/core/vec3.hpp>
+#include <crush/solve/integrators.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <vector>
+
+namespace crush {
+
+/// Settings of FIRE loading. Defaults: Bitzek et al.'s FIRE constants; increment and tolerance
+/// from the convergence study of docs/speed-accuracy.md.
+struct fire_options {
+  double increment_strain = 2e-5;   // platen increment per load step, as a fraction of d
+  double force_tolerance = 1e-3;    // equilibrium: max sphere residual <= tol x force scale
+  std::size_t n_min = 5;            // FIRE N_min
+  double f_inc = 1.1;
+  double f_dec = 0.5;
+  double alpha_start = 0.1;
+  double f_alpha = 0.99;
+  double dt_max_factor = 0.9;       // dt_max = this x the stability limit of undamped leapfrog
+  bool extrapolate = true;          // start each load step from the last step's displacement field
+  std::size_t max_iterations = 200000;  // per relaxation; more is a numerical_error
+  std::size_t max_avalanche = 100000;   // relaxations at one displacement
+
+  void validate() const {
+    require_positive("FIRE increment (strain)", increment_strain);
+    require_positive("FIRE force tolerance", force_tolerance);
+    require_in_range("FIRE f_inc", f_inc, 1.0, 10.0);
+    require_in_range("FIRE f_dec", f_dec, 0.01, 0.999);
+    require_in_range("FIRE alpha_start", alpha_start, 1e-6, 1.0);
+    require_in_range("FIRE f_alpha", f_alpha, 0.5, 1.0);
+    require_in_range("FIRE dt_max factor", dt_max_factor, 0.01, 1.0);
+    if (max_iterations == 0) throw invalid_argument("FIRE max_iterations must be >= 1, got 0");
+  }
+};
+
+/// Counters of a FIRE test (for the speed-accuracy study).
+struct fire_counters {
+  std::uint64_t load_steps = 0;
+  std::uint64_t relaxations = 0;
+  std::uint64_t iterations = 0;  // force evaluations
+};
+
+/// The FIRE quasi-static solver, a policy of diametral_test (it is "quasi-static": the fixture
+/// drives it by load_step instead of time steps).
+struct fire_relaxation {
+  static constexpr const char* name = "fire";
+  static constexpr bool quasi_static = true;
+  fire_options options{};
+  fire_counters counters{};
+
+ private:
+  // The last load step's increments of displacement and rotation of every sphere (m, rad), for
+  // the extrapolated start of the next one. Type-erased to double: the solver is not a template.
+  std::vector<double> du_, dtheta_, theta_;
+
+ public:
+
+  /// The stability factor of the MD steps FIRE takes (undamped: 1).
+  double stability_factor() const noexcept { return 1.0; }
+
+  /// One load step: the top platen at `offset` (m, < 0 compresses), then relax and break until
+  /// no bond is overloaded. `dt0` is the explicit time step and `limit` its stability limit; the
+  /// force scale of the tolerance is `force_scale` (N).
+  template <class Scene>
+  void load_step(Scene& scene, typename Scene::value_type offset, typename Scene::value_type dt0,
+                 typename Scene::value_type limit, typename Scene::value_type force_scale) {
+    using T = typename Scene::value_type;
+    auto& p = scene.particles();
+    const std::size_t n = p.size();
+    scene.set_top_velocity(T(0));
+    scene.set_top_offset(offset);
+    ++counters.load_steps;
+    std::vector<vec3<T>> u_start = p.u;
+    if (options.extrapolate && du_.size() == 3 * n) {
+      // Predictor: move every sphere by the last step's increment, as one pseudo time step of
+      // length dt0 (the incremental bond law sees the motion through v dt and w dt).
+      for (std::size_t s = 0; s < n; ++s) {
+        const vec3<T> du(static_cast<T>(du_[3 * s]), static_cast<T>(du_[3 * s + 1]), static_cast<T>(du_[3 * s + 2]));
+        p.v[s] = du / dt0;
+        p.u[s] += du;
+        if constexpr (Scene::features.rotations)
+          p.w[s] = vec3<T>(static_cast<T>(dtheta_[3 * s]), static_cast<T>(dtheta_[3 * s + 1]),
+                           static_cast<T>(dtheta_[3 * s + 2])) / dt0;
+      }
+      detail::rotate_orientations(p, dt0);
+      scene.update_neighbors();
+      scene.compute_forces(dt0);
+      ++counters.iterations;
+    }
+    if constexpr (Scene::features.rotations) theta_.assign(3 * n, 0.0);
+    for (std::size_t round = 0;; ++round) {
+      if (round >= options.max_avalanche)
+        throw numerical_error(detail::cat("FIRE: the avalanche at platen displacement ", -offset,
+                                          " m did not end after ", round, " relaxations"));
+      relax(scene, dt0, limit, force_scale);
+      // At equilibrium and at rest, test every bond once: all overloaded ones break together.
+      stop(scene);
+      const std::size_t before = scene.new_breaks().size();
+      scene.set_breakage(true);
+      scene.compute_forces(dt0);
+      scene.set_breakage(false);
+      if (scene.new_breaks().size() == before) break;
+    }
+    du_.resize(3 * n);
+    for (std::size_t s = 0; s < n; ++s)
+      for (int k = 0; k < 3; ++k) du_[3 * s + static_cast<std::size_t>(k)] = static_cast<double>(p.u[s][k] - u_start[s][k]);
+    if constexpr (Scene::features.rotations) {
+      dtheta_ = theta_;
+      if (options.extrapolate && dtheta_.size() == 3 * n && du_.size() == 3 * n) {
+        // theta_ holds the rotation of the relaxations only; the predictor's own rotation was
+        // the previous dtheta_, which the next predictor must include again: nothing to add,
+        // since the predictor's rotation was applied before theta_ was reset.
+      }
+    }
+    scene.advance_step_counter();
+  }
+
+  template <class Scene>
+  void start(Scene& scene, typename Scene::value_type) {
+    options.validate();
+    scene.set_breakage(false);
+  }
+
+ private:
+  template <class Scene>
+  static void stop(Scene& scene) {
+    auto& p = scene.particles();
+    for (auto& v : p.v) v.setZero();
+    if constexpr (Scene::features.rotations)
+      for (auto& w : p.w) w.setZero();
+  }
+
+  template <class Scene>
+  void relax(Scene& scene, typename Scene::value_type dt0, typename Scene::value_type limit,
+             typename Scene::value_type force_scale) {
+    using T = typename Scene::value_type;
+    auto& p = scene.particles();
+    const std::size_t n = p.size();
+    const T dt_max = static_cast<T>(options.dt_max_factor) * limit;
+    T dt = std::min(dt0, dt_max), alpha = static_cast<T>(options.alpha_start), dt_used = dt;
+    std::size_t positive = 0;
+    stop(scene);
+    ++counters.relaxations;
+    for (std::size_t it = 0;; ++it) {
+      scene.update_neighbors();
+      scene.compute_forces(dt_used);  // shear increments: v dt of the last position update
+      ++counters.iterations;
+      // Equilibrium: every sphere's net force (and torque over its radius) below the tolerance.
+      const T tol = static_cast<T>(options.force_tolerance) *
+                    std::max({force_scale, scene.force_top(), scene.force_bottom()});
+      T worst2 = T(0), power = T(0), v2 = T(0), f2 = T(0), w2 = T(0), t2 = T(0);
+      for (std::size_t s = 0; s < n; ++s) {
+        worst2 = std::max(worst2, p.f[s].squaredNorm());
+        power += p.f[s].dot(p.v[s]);
+        v2 += p.v[s].squaredNorm();
+        f2 += p.f[s].squaredNorm();
+        if constexpr (Scene::features.rotations) {
+          worst2 = std::max(worst2, p.torque[s].squaredNorm() / (p.radius[s] * p.radius[s]));
+          power += p.torque[s].dot(p.w[s]);
+          w2 += p.w[s].squaredNorm();
+          t2 += p.torque[s].squaredNorm();
+        }
+      }
+      if (worst2 <= tol * tol) return;
+      if (it >= options.max_iterations)
+        throw numerical_error(detail::cat("FIRE did not reach equilibrium in ", it, " iterations at platen displacement ",
+                                          -scene.top_offset(), " m (largest residual ", std::sqrt(worst2),
+                                          " N, tolerance ", tol, " N)"));
+      if (power > T(0)) {  // FIRE mixing: v <- (1 - alpha) v + alpha |v| F/|F|
+        const T cv = T(1) - alpha;
+        const T cf = f2 > T(0) ? alpha * std::sqrt(v2 / f2) : T(0);
+        for (std::size_t s = 0; s < n; ++s) p.v[s] = cv * p.v[s] + cf * p.f[s];
+        if constexpr (Scene::features.rotations) {
+          const T cw = t2 > T(0) ? alpha * std::sqrt(w2 / t2) : T(0);
+          for (std::size_t s = 0; s < n; ++s) p.w[s] = cv * p.w[s] + cw * p.torque[s];
+        }
+        if (++positive > options.n_min) {
+          dt = std::min(dt * static_cast<T>(options.f_inc), dt_max);
+          alpha *= static_cast<T>(options.f_alpha);
+        }
+      } else {  // uphill: stop, shorten the step, restart the mixing
+        dt *= static_cast<T>(options.f_dec);
+        alpha = static_cast<T>(options.alpha_start);
+        positive = 0;
+        stop(scene);
+      }
+      // Semi-implicit Euler MD step.
+      for (std::size_t s = 0; s < n; ++s) {
+        p.v[s] += dt * p.inv_mass[s] * p.f[s];
+        p.u[s] += dt * p.v[s];
+      }
+      if constexpr (Scene::features.rotations)
+        for (std::size_t s = 0; s < n; ++s) {
+          p.w[s] += dt * p.inv_inertia[s] * p.torque[s];
+          for (int k = 0; k < 3; ++k) theta_[3 * s + static_cast<std::size_t>(k)] += static_cast<double>(dt * p.w[s][k]);
+        }
+      detail::rotate_orientations(p, dt);
+      dt_used = dt;
+    }
+  }
+};
+
+}  // namespace crush
