@@ -36,6 +36,9 @@ struct engine_options {
   std::string reference = "force-free";
   std::string precision = "double";
   bool moments = false;
+  bool seat = false;
+  double fire_increment = fire_options{}.increment_strain;
+  double fire_tolerance = fire_options{}.force_tolerance;
 
   void add_to(CLI::App* app) {
     app->add_option("--velocity", velocity, "Top platen speed (m/s)")->capture_default_str();
@@ -53,8 +56,12 @@ struct engine_options {
                     "load path; 0 runs to the displacement cap")->capture_default_str();
     app->add_option("--max-strain", max_strain, "Displacement cap as a fraction of d")->capture_default_str();
     app->add_option("--max-steps", max_steps, "Step limit (0: none)");
-    app->add_option("--solver", solver, "Integrator: leapfrog (YADE), verlet, euler")
-        ->check(CLI::IsMember({"leapfrog", "verlet", "euler"}))->capture_default_str();
+    app->add_option("--solver", solver, "Solver: leapfrog (YADE), verlet, euler (explicit), fire (quasi-static)")
+        ->check(CLI::IsMember({"leapfrog", "verlet", "euler", "fire"}))->capture_default_str();
+    app->add_option("--fire-increment", fire_increment, "FIRE platen increment per load step, as a fraction of d")
+        ->capture_default_str();
+    app->add_option("--fire-tolerance", fire_tolerance, "FIRE equilibrium tolerance (relative residual force)")
+        ->capture_default_str();
     app->add_option("--failure", failure, "Failure criterion")
         ->check(CLI::IsMember({"tension-or-shear", "tension-and-shear", "linear-sum"}))->capture_default_str();
     app->add_option("--bond-reference", reference,
@@ -63,6 +70,7 @@ struct engine_options {
     app->add_option("--precision", precision, "Scalar type of the simulation")
         ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
     app->add_flag("--moments", moments, "Bending and twisting springs in the bonds (YADE momentRotationLaw)");
+    app->add_flag("--seat", seat, "Rotate the grain first to a stable seat (a local minimum of its height)");
   }
 
   template <std::floating_point T>
@@ -78,10 +86,14 @@ struct engine_options {
               : failure == "linear-sum"        ? failure_rule::linear_interaction_sum
                                                : failure_rule::tension_or_shear;
     s.moments = moments;
+    s.seat = seat;
     s.reference = reference == "yade" ? bond_reference::yade_stock : bond_reference::force_free;
     s.integrator = solver == "verlet" ? integrator_kind::verlet
                  : solver == "euler"  ? integrator_kind::euler
+                 : solver == "fire"   ? integrator_kind::fire
                                       : integrator_kind::leapfrog;
+    s.fire.increment_strain = fire_increment;
+    s.fire.force_tolerance = fire_tolerance;
     s.damping = static_cast<T>(damping);
     s.test.velocity = static_cast<T>(velocity);
     s.test.dt = static_cast<T>(dt);
