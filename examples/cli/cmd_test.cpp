@@ -5,6 +5,7 @@
 #include "test_runner.hpp"
 
 #include <crush/agglomerate/connectivity.hpp>
+#include <crush/fixture/rate_convergence.hpp>
 #include <crush/io/agglomerate_csv.hpp>
 
 #include <filesystem>
@@ -25,6 +26,9 @@ struct test_command {
   std::string curve_path, events_path, vtk_dir;
   std::uint64_t vtk_every = 10000, curve_every = 0;
   bool json = false;
+  bool converge = false;
+  double rate_tolerance = 0.02, rate_start = 0;
+  int rate_samples = 1, rate_halvings = 6;
   CLI::Option* distribution_opt = nullptr;
   CLI::Option* seed_opt = nullptr;
 
@@ -60,6 +64,7 @@ struct test_command {
     }
 
     test_setup<T> setup = engine.setup<T>();
+    if (converge) return run_converge(grain, st, setup, sample);
     test_recorders<T> rec;
     rec.want_curve = !curve_path.empty();
     rec.curve_every = curve_every;
@@ -126,6 +131,47 @@ struct test_command {
     }
     return success;
   }
+
+  // --converge-rate: halve the speed until the median peak moves less than the tolerance.
+  template <std::floating_point T>
+  int run_converge(const agglomerate<T>& grain, const bond_strengths<T>& first, const test_setup<T>& setup,
+                   bool sampled) const {
+    std::vector<bond_strengths<T>> samples{first};
+    for (int k = 1; k < rate_samples; ++k) {
+      if (!sampled && k == 1)
+        throw usage_error("--rate-samples > 1 needs sampled strengths (--distribution or --seed), not the file's");
+      random_engine g = make_stream(strength.seed, static_cast<std::uint64_t>(k));
+      bond_strengths<T> st;
+      strength.sample(grain, g, st);
+      samples.push_back(std::move(st));
+    }
+    const T v0 = rate_start > 0 ? static_cast<T>(rate_start) : setup.test.velocity;
+    const rate_convergence<T> rc =
+        converge_rate(grain, samples, setup, v0, static_cast<T>(rate_tolerance), rate_halvings);
+    if (json) {
+      nlohmann::json j;
+      j["converged"] = rc.converged;
+      j["converged_velocity"] = number(static_cast<double>(rc.converged_velocity));
+      j["tolerance"] = rate_tolerance;
+      j["samples"] = samples.size();
+      for (const auto& p : rc.points)
+        j["curve"].push_back({{"velocity", number(static_cast<double>(p.velocity))},
+                              {"peak_force", number(static_cast<double>(p.peak_force))},
+                              {"relative_change", number(static_cast<double>(p.relative_change))},
+                              {"steps", p.steps},
+                              {"wall_seconds", p.wall_seconds}});
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << "rate convergence (median peak over " << samples.size() << " sample(s), tolerance " << rate_tolerance
+                << ")\n  velocity_m_s  peak_force_N  relative_change  steps  wall_s\n";
+      for (const auto& p : rc.points)
+        std::cout << "  " << p.velocity << "  " << p.peak_force << "  " << p.relative_change << "  " << p.steps << "  "
+                  << p.wall_seconds << '\n';
+      std::cout << (rc.converged ? "converged at " : "not converged; slowest ")
+                << (rc.converged ? rc.converged_velocity : rc.points.back().velocity) << " m/s\n";
+    }
+    return rc.converged ? success : failure;
+  }
 };
 
 }  // namespace
@@ -148,6 +194,13 @@ CLI::App* add_test(CLI::App& root, int& status) {
   sub->add_option("--vtk-dir", cmd->vtk_dir, "Write VTK frames (.vtp) into this folder");
   sub->add_option("--vtk-every", cmd->vtk_every, "Steps between VTK frames")->capture_default_str();
   sub->add_flag("--json", cmd->json, "Print the result as JSON");
+  sub->add_flag("--converge-rate", cmd->converge,
+                "Halve the platen speed from --rate-start (default --velocity) until the median peak force "
+                "changes by less than --rate-tolerance; exit 1 if it never does");
+  sub->add_option("--rate-tolerance", cmd->rate_tolerance, "Relative change of the peak force")->capture_default_str();
+  sub->add_option("--rate-start", cmd->rate_start, "First platen speed (m/s)");
+  sub->add_option("--rate-samples", cmd->rate_samples, "Strength samples per speed (median)")->capture_default_str();
+  sub->add_option("--rate-halvings", cmd->rate_halvings, "At most this many halvings")->capture_default_str();
   sub->callback([cmd, &status] {
     status = cmd->engine.precision == "float" ? cmd->run<float>() : cmd->run<double>();
   });

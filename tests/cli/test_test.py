@@ -69,6 +69,19 @@ class TestCommand(CrushTestCase):
             r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, *extra, "--json")
             self.assertGreater(r["peak_force"], 0, extra)
 
+    def test_converge_rate(self):
+        r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, "--seat", "--max-strain", "0.05", "--stop-drop",
+                     "0", "--converge-rate", "--rate-start", "0.05", "--rate-samples", "3", "--rate-tolerance", "0.05",
+                     "--json")
+        self.assertGreaterEqual(len(r["curve"]), 2)
+        v = [p["velocity"] for p in r["curve"]]
+        self.assertTrue(all(abs(b - a / 2) < 1e-12 for a, b in zip(v, v[1:])))  # halving
+        if r["converged"]:
+            self.assertLess(r["curve"][-1]["relative_change"], 0.05)
+            self.assertEqual(r["converged_velocity"], v[-1])
+        self.assertUsageError(["test", "--spheres", SPHERES, "--bonds", BONDS, "--solver", "fire", "--converge-rate"],
+                              "FIRE is rate-free")
+
     def test_unbreakable(self):
         r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, "--unbreakable", "--json")
         self.assertEqual(r["bonds_broken"], 0)
