@@ -12,13 +12,47 @@ namespace crush {
 
 namespace detail {
 /// YADE leapfrogSphericalRotate: q <- Q(|w| dt, w/|w|) q, then normalised (every step).
+/// Q = (cos(a/2), sin(a/2) w/|w|) with a = |w| dt; for a <= 1e-2 the series
+/// cos(a/2) = 1 - a^2/8 + a^4/384, sin(a/2)/a = 1/2 - a^2/48 + a^4/3840 is exact to < 1e-17
+/// (the next terms, a^6/46080 and a^6/645120) and keeps the loop branch-free and vectorisable.
 template <class P, class T>
 inline void rotate_orientations(P& p, T dt) {
   if constexpr (P::has_orientations) {
-    for (std::size_t s = 0; s < p.size(); ++s) {
-      const T w = p.w[s].norm();
-      if (w != T(0)) p.q[s] = Eigen::Quaternion<T>(Eigen::AngleAxis<T>(w * dt, p.w[s] / w)) * p.q[s];
-      p.q[s].normalize();
+    const std::size_t n = p.size();
+    T* __restrict q = p.q[0].coeffs().data();  // x, y, z, w per sphere
+    const T* __restrict w = p.w[0].data();
+    bool large = false;
+    for (std::size_t s = 0; s < n; ++s) {
+      const T wx = w[3 * s] * dt, wy = w[3 * s + 1] * dt, wz = w[3 * s + 2] * dt;
+      const T a2 = wx * wx + wy * wy + wz * wz;
+      large = large | (a2 > T(1e-4));
+      const T c = T(1) - a2 * (T(1) / T(8) - a2 * (T(1) / T(384)));
+      const T k = T(0.5) - a2 * (T(1) / T(48) - a2 * (T(1) / T(3840)));
+      const T rx = k * wx, ry = k * wy, rz = k * wz;  // vector part of Q
+      const T x = q[4 * s], y = q[4 * s + 1], z = q[4 * s + 2], qw = q[4 * s + 3];
+      // Hamilton product Q q
+      const T nw = c * qw - rx * x - ry * y - rz * z;
+      const T nx = c * x + rx * qw + ry * z - rz * y;
+      const T ny = c * y - rx * z + ry * qw + rz * x;
+      const T nz = c * z + rx * y - ry * x + rz * qw;
+      const T inv = T(1) / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
+      q[4 * s] = nx * inv, q[4 * s + 1] = ny * inv, q[4 * s + 2] = nz * inv, q[4 * s + 3] = nw * inv;
+    }
+    if (large) {  // a sphere spun by more than 1e-2 rad this step (rare): make it exact
+      for (std::size_t s = 0; s < n; ++s) {
+        const T a = p.w[s].norm() * dt;
+        if (a * a <= T(1e-4)) continue;
+        // q_new = normalise(Q_series q_old): recover q_old with the inverse of the unit
+        // Q_series, then apply the exact rotation.
+        const Eigen::Quaternion<T> series_q = p.q[s];
+        const T wx = p.w[s].x() * dt, wy = p.w[s].y() * dt, wz = p.w[s].z() * dt;
+        const T a2 = a * a;
+        const T c = T(1) - a2 * (T(1) / T(8) - a2 * (T(1) / T(384)));
+        const T k = T(0.5) - a2 * (T(1) / T(48) - a2 * (T(1) / T(3840)));
+        const Eigen::Quaternion<T> approx(c, k * wx, k * wy, k * wz);
+        const Eigen::Quaternion<T> exact(Eigen::AngleAxis<T>(a, p.w[s] / p.w[s].norm()));
+        p.q[s] = (exact * approx.normalized().conjugate() * series_q).normalized();
+      }
     }
   }
 }

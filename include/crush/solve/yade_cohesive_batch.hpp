@@ -1,5 +1,5 @@
-// crush/solve/yade_cohesive_batch.hpp: the batched bond set of YADE's cohesive law without
-// moments: structure of arrays and one branch-free loop over all bonds (the same formulas as
+// crush/solve/yade_cohesive_batch.hpp: the batched bond set of YADE's cohesive law (with or
+// without moments): structure of arrays and one branch-free loop over all bonds (the same formulas as
 // yade_cohesive::step, docs/yade-reference.md section 6) that compilers vectorise; a bond that
 // breaks or opens this step is redone by the scalar step(), so both paths give the same physics.
 #pragma once
@@ -16,10 +16,10 @@
 
 namespace crush {
 
-template <std::floating_point T>
+template <std::floating_point T, bool Moments = false>
 class yade_cohesive_batch_set {
  public:
-  using law = yade_cohesive<T, false>;
+  using law = yade_cohesive<T, Moments>;
   using bond_type = typename law::bond_type;
   using state_type = typename law::state_type;
 
@@ -32,6 +32,7 @@ class yade_cohesive_batch_set {
   bond_type constants(std::size_t b) const noexcept {
     bond_type c;
     c.kn = kn_[b], c.ks = ks_[b], c.normal_adhesion = an_[b], c.shear_adhesion = as_[b];
+    if constexpr (Moments) c.kr = kr_[b], c.ktw = ktw_[b];
     return c;
   }
   state_type state(std::size_t b) const noexcept {
@@ -57,6 +58,7 @@ class yade_cohesive_batch_set {
     d0x_.push_back(d0.x()), d0y_.push_back(d0.y()), d0z_.push_back(d0.z());
     r1_.push_back(r1), r2_.push_back(r2);
     kn_.push_back(0), ks_.push_back(0), an_.push_back(0), as_.push_back(0), unp_.push_back(0), broken_.push_back(0);
+    kr_.push_back(0), ktw_.push_back(0);
     nx_.push_back(0), ny_.push_back(0), nz_.push_back(0), fx_.push_back(0), fy_.push_back(0), fz_.push_back(0);
     store(size() - 1, c, s);
     resize_outputs();
@@ -106,6 +108,10 @@ class yade_cohesive_batch_set {
       if (tq) {
         tq[i] += a1_[b] * tx_[b], tq[i + 1] += a1_[b] * ty_[b], tq[i + 2] += a1_[b] * tz_[b];
         tq[j] += a2_[b] * tx_[b], tq[j + 1] += a2_[b] * ty_[b], tq[j + 2] += a2_[b] * tz_[b];
+        if constexpr (Moments) {  // YADE: T1 -= Mt + Mb, T2 += Mt + Mb
+          tq[i] -= mx_[b], tq[i + 1] -= my_[b], tq[i + 2] -= mz_[b];
+          tq[j] += mx_[b], tq[j + 1] += my_[b], tq[j + 2] += mz_[b];
+        }
       }
     }
   }
@@ -113,6 +119,7 @@ class yade_cohesive_batch_set {
  private:
   void store(std::size_t b, const bond_type& c, const state_type& s) {
     kn_[b] = c.kn, ks_[b] = c.ks, an_[b] = c.normal_adhesion, as_[b] = c.shear_adhesion;
+    if constexpr (Moments) kr_[b] = c.kr, ktw_[b] = c.ktw;
     nx_[b] = s.normal.x(), ny_[b] = s.normal.y(), nz_[b] = s.normal.z();
     fx_[b] = s.shear_force.x(), fy_[b] = s.shear_force.y(), fz_[b] = s.shear_force.z();
     unp_[b] = s.unp;
@@ -121,11 +128,11 @@ class yade_cohesive_batch_set {
 
   std::vector<std::vector<T>*> columns() {
     return {&d0x_, &d0y_, &d0z_, &r1_, &r2_, &kn_, &ks_, &an_, &as_, &unp_, &broken_,
-            &nx_, &ny_, &nz_, &fx_, &fy_, &fz_};
+            &nx_, &ny_, &nz_, &fx_, &fy_, &fz_, &kr_, &ktw_};
   }
   void resize_outputs() {
     const std::size_t n = size();
-    for (auto* v : {&ox_, &oy_, &oz_, &tx_, &ty_, &tz_, &a1_, &a2_}) v->resize(n);
+    for (auto* v : {&ox_, &oy_, &oz_, &tx_, &ty_, &tz_, &a1_, &a2_, &mx_, &my_, &mz_}) v->resize(n);
     flag_.resize(n);
   }
 
@@ -166,6 +173,14 @@ class yade_cohesive_batch_set {
     T* __restrict a1o = a1_.data();
     T* __restrict a2o = a2_.data();
     std::uint8_t* __restrict flag = flag_.data();
+    // Moments: orientations (Eigen stores x, y, z, w), spring constants and the moment output.
+    const T* __restrict q = nullptr;
+    if constexpr (Moments) q = sv.q[0].coeffs().data();
+    const T* __restrict kr = kr_.data();
+    const T* __restrict ktw = ktw_.data();
+    T* __restrict mxo = mx_.data();
+    T* __restrict myo = my_.data();
+    T* __restrict mzo = mz_.data();
     const T tanphi = p.tan_friction;
     const bool no_cdf = !p.cohesion_disables_friction;
     const T half_dt = T(0.5) * dt;
@@ -214,7 +229,35 @@ class yade_cohesive_batch_set {
       // intact bond when the criterion can break below capacity, a broken contact that opens.
       const bool intact = !is_broken;
       const bool shortcut_off = !holds;
-      const bool f = (is_broken & (-fn > T(0))) | (intact & (shortcut_off | (-fn > an[b]) | over));
+      bool f = (is_broken & (-fn > T(0))) | (intact & (shortcut_off | (-fn > an[b]) | over));
+      if constexpr (Moments) {
+        // ScGeom6D total form: delta = normalise(q1 conj(q2)); rotation vector theta a of Eigen's
+        // AngleAxis = (2 atan2(|v|, |w|) / |v|) sign(w) v. For t = |v|/|w| <= 1e-2 the series
+        // atan(t)/t = 1 - t^2/3 + t^4/5 - t^6/7 + t^8/9 is exact to ~t^10/11 < 1e-20; larger
+        // relative rotations go to the scalar step (flagged).
+        const std::size_t qi = 4 * std::size_t{bi[b]}, qj = 4 * std::size_t{bj[b]};
+        const T x1 = q[qi], y1 = q[qi + 1], z1 = q[qi + 2], w1 = q[qi + 3];
+        const T x2 = -q[qj], y2 = -q[qj + 1], z2 = -q[qj + 2], w2 = q[qj + 3];  // conjugate
+        T dw = w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2;
+        T dxq = w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2;
+        T dyq = w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2;
+        T dzq = w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2;
+        const T qn = T(1) / std::sqrt(dw * dw + dxq * dxq + dyq * dyq + dzq * dzq);
+        dw *= qn, dxq *= qn, dyq *= qn, dzq *= qn;
+        const T vn2 = dxq * dxq + dyq * dyq + dzq * dzq;
+        const T aw = std::abs(dw);
+        const T t2 = vn2 / (aw * aw);
+        const T series = T(1) - t2 * (T(1) / T(3) - t2 * (T(1) / T(5) - t2 * (T(1) / T(7) - t2 * (T(1) / T(9)))));
+        const T factor = (T(2) / aw) * series * (dw < T(0) ? T(-1) : T(1));
+        const T ax = factor * dxq, ay = factor * dyq, az = factor * dzq;  // theta a
+        const T twist = ax * mx + ay * my + az * mz;
+        const T bx = ax - twist * mx, by = ay - twist * my, bz = az - twist * mz;
+        const bool live = intact;  // moments only while bonded
+        mxo[b] = live ? ktw[b] * twist * mx + kr[b] * bx : T(0);
+        myo[b] = live ? ktw[b] * twist * my + kr[b] * by : T(0);
+        mzo[b] = live ? ktw[b] * twist * mz + kr[b] * bz : T(0);
+        f = f | (intact & (t2 > T(1e-4)));
+      }
       // A broken (frictional) contact slides on Coulomb's limit.
       const T scale = (is_broken & over) ? max_fs / std::sqrt(std::max(fs2, std::numeric_limits<T>::min())) : T(1);
       sx *= scale, sy *= scale, sz *= scale;
@@ -231,6 +274,7 @@ class yade_cohesive_batch_set {
   std::vector<T> d0x_, d0y_, d0z_, r1_, r2_, kn_, ks_, an_, as_, unp_, broken_;
   std::vector<T> nx_, ny_, nz_, fx_, fy_, fz_;
   std::vector<T> ox_, oy_, oz_, tx_, ty_, tz_, a1_, a2_;
+  std::vector<T> kr_, ktw_, mx_, my_, mz_;  // moments only (empty work otherwise)
   std::vector<std::uint8_t> flag_;
   std::vector<T> zero_spin_;
   std::size_t spheres_ = 0;  // 1 + the largest sphere index of any bond
@@ -239,9 +283,9 @@ class yade_cohesive_batch_set {
 };
 
 namespace detail {
-template <std::floating_point T>
-struct bond_set_of<yade_cohesive<T, false>> {
-  using type = yade_cohesive_batch_set<T>;
+template <std::floating_point T, bool Moments>
+struct bond_set_of<yade_cohesive<T, Moments>> {
+  using type = yade_cohesive_batch_set<T, Moments>;
 };
 }  // namespace detail
 

@@ -13,15 +13,16 @@ using namespace crush;
 namespace {
 // The same law under another name: it does not opt into the batched set, so the scene uses the
 // generic set and the scalar step() for every bond.
-template <class T>
-struct scalar_yade : yade_cohesive<T, false> {};
+template <class T, bool Moments = false>
+struct scalar_yade : yade_cohesive<T, Moments> {};
 }  // namespace
 
 static_assert(std::is_same_v<bond_set_for<yade_cohesive<double>>, yade_cohesive_batch_set<double>>);
 static_assert(std::is_same_v<bond_set_for<scalar_yade<double>>, generic_bond_set<scalar_yade<double>>>);
+static_assert(std::is_same_v<bond_set_for<yade_cohesive<double, true>>, yade_cohesive_batch_set<double, true>>);
 
-TEMPLATE_TEST_CASE("batched and scalar bond loops give the same test", "[engine][batch]", float, double) {
-  using T = TestType;
+TEMPLATE_TEST_CASE_SIG("batched and scalar bond loops give the same test", "[engine][batch]",
+                       ((typename T, bool M), T, M), (float, false), (double, false), (float, true), (double, true)) {
   const auto g = test::small_grain<T>(3);
   auto eng = make_stream(11, 0);
   const rectified_normal<T> dist(T(500e3), T(700e3));
@@ -30,8 +31,8 @@ TEMPLATE_TEST_CASE("batched and scalar bond loops give the same test", "[engine]
   o.velocity = T(0.05);
   o.max_strain = T(0.05);
   for (const auto rule : {failure_rule::tension_or_shear, failure_rule::linear_interaction_sum}) {
-    using batched = scene<T, yade_features, yade_cohesive<T>, selectable_criterion>;
-    using scalar = scene<T, yade_features, scalar_yade<T>, selectable_criterion>;
+    using batched = scene<T, yade_features, yade_cohesive<T, M>, selectable_criterion>;
+    using scalar = scene<T, yade_features, scalar_yade<T, M>, selectable_criterion>;
     diametral_test<batched> tb(g, {}, o, {}, selectable_criterion{rule});
     diametral_test<scalar> ts(g, {}, o, {}, selectable_criterion{rule});
     break_log<T> lb, ls;
