@@ -92,7 +92,21 @@ class yade_cohesive_batch_set {
     const std::size_t nb = size();
     T* __restrict f = out.f;
     T* __restrict tq = out.t;
+    // Bonds are sorted by i: sphere i's share is summed in registers and written once per i.
+    std::uint32_t cur = std::numeric_limits<std::uint32_t>::max();
+    T fi[3] = {T(0), T(0), T(0)}, ti[3] = {T(0), T(0), T(0)};
+    auto flush = [&] {
+      if (cur == std::numeric_limits<std::uint32_t>::max()) return;
+      const std::size_t i = 3 * std::size_t{cur};
+      f[i] += fi[0], f[i + 1] += fi[1], f[i + 2] += fi[2];
+      if (tq) tq[i] += ti[0], tq[i + 1] += ti[1], tq[i + 2] += ti[2];
+      fi[0] = fi[1] = fi[2] = ti[0] = ti[1] = ti[2] = T(0);
+    };
     for (std::size_t b = 0; b < nb; ++b) {
+      if (i_[b] != cur) {
+        flush();
+        cur = i_[b];
+      }
       if (flag_[b]) {  // breaking, opening or under a criterion without the shortcut: exact scalar step
         bond_type c = constants(b);
         state_type s = state(b);
@@ -102,18 +116,21 @@ class yade_cohesive_batch_set {
         sink(b, r);
         continue;
       }
-      const std::size_t i = 3 * std::size_t{i_[b]}, j = 3 * std::size_t{j_[b]};
-      f[i] += ox_[b], f[i + 1] += oy_[b], f[i + 2] += oz_[b];
+      const std::size_t j = 3 * std::size_t{j_[b]};
+      fi[0] += ox_[b], fi[1] += oy_[b], fi[2] += oz_[b];
       f[j] -= ox_[b], f[j + 1] -= oy_[b], f[j + 2] -= oz_[b];
       if (tq) {
-        tq[i] += a1_[b] * tx_[b], tq[i + 1] += a1_[b] * ty_[b], tq[i + 2] += a1_[b] * tz_[b];
-        tq[j] += a2_[b] * tx_[b], tq[j + 1] += a2_[b] * ty_[b], tq[j + 2] += a2_[b] * tz_[b];
+        T t1x = a1_[b] * tx_[b], t1y = a1_[b] * ty_[b], t1z = a1_[b] * tz_[b];
+        T t2x = a2_[b] * tx_[b], t2y = a2_[b] * ty_[b], t2z = a2_[b] * tz_[b];
         if constexpr (Moments) {  // YADE: T1 -= Mt + Mb, T2 += Mt + Mb
-          tq[i] -= mx_[b], tq[i + 1] -= my_[b], tq[i + 2] -= mz_[b];
-          tq[j] += mx_[b], tq[j + 1] += my_[b], tq[j + 2] += mz_[b];
+          t1x -= mx_[b], t1y -= my_[b], t1z -= mz_[b];
+          t2x += mx_[b], t2y += my_[b], t2z += mz_[b];
         }
+        ti[0] += t1x, ti[1] += t1y, ti[2] += t1z;
+        tq[j] += t2x, tq[j + 1] += t2y, tq[j + 2] += t2z;
       }
     }
+    flush();
   }
 
  private:
