@@ -29,7 +29,18 @@ struct fire_options {
   double f_alpha = 0.99;
   double dt_max_factor = 0.9;       // dt_max = this x the stability limit of undamped leapfrog
   bool extrapolate = true;          // start each load step from the last step's displacement field
-  std::size_t max_iterations = 200000;  // per relaxation; more is a numerical_error
+  // Avalanches: `dynamic` lets the bonds that break at an equilibrium release their load through
+  // the explicit damped dynamics at fixed platen (leapfrog, Cundall damping, breakage on), as an
+  // explicit run does in the limit of zero platen speed; `quasi_static` relaxes between breaks.
+  bool dynamic_avalanche = false;
+  double avalanche_damping = 0.2;       // the explicit solver's damping, for the same dynamics
+  std::size_t avalanche_quiet_steps = 2000;  // dynamics end after this many steps without a break
+  std::size_t avalanche_max_steps = 2000000;
+  // Per relaxation. A relaxation that does not converge in this many iterations is counted
+  // (fire_counters::unconverged, reported in the result) and the load step goes on: once the grain
+  // has fallen apart its pieces are mechanisms without an equilibrium, and the stop rule ends the
+  // test soon after.
+  std::size_t max_iterations = 20000;
   std::size_t max_avalanche = 100000;   // relaxations at one displacement
 
   void validate() const {
@@ -40,6 +51,8 @@ struct fire_options {
     require_in_range("FIRE alpha_start", alpha_start, 1e-6, 1.0);
     require_in_range("FIRE f_alpha", f_alpha, 0.5, 1.0);
     require_in_range("FIRE dt_max factor", dt_max_factor, 0.01, 1.0);
+    require_in_range("FIRE avalanche damping", avalanche_damping, 0.0, 0.99);
+    if (avalanche_quiet_steps == 0) throw invalid_argument("FIRE avalanche_quiet_steps must be >= 1, got 0");
     if (max_iterations == 0) throw invalid_argument("FIRE max_iterations must be >= 1, got 0");
   }
 };
@@ -48,7 +61,9 @@ struct fire_options {
 struct fire_counters {
   std::uint64_t load_steps = 0;
   std::uint64_t relaxations = 0;
-  std::uint64_t iterations = 0;  // force evaluations
+  std::uint64_t iterations = 0;       // force evaluations (FIRE and dynamic steps)
+  std::uint64_t dynamic_steps = 0;    // of them, explicit steps of dynamic avalanches
+  std::uint64_t unconverged = 0;      // relaxations stopped at max_iterations
 };
 
 /// The FIRE quasi-static solver, a policy of diametral_test (it is "quasi-static": the fixture
@@ -109,8 +124,12 @@ struct fire_relaxation {
       const std::size_t before = scene.new_breaks().size();
       scene.set_breakage(true);
       scene.compute_forces(dt0);
+      if (scene.new_breaks().size() == before) {
+        scene.set_breakage(false);
+        break;
+      }
+      if (options.dynamic_avalanche) avalanche(scene, dt0, offset);
       scene.set_breakage(false);
-      if (scene.new_breaks().size() == before) break;
     }
     du_.resize(3 * n);
     for (std::size_t s = 0; s < n; ++s)
@@ -133,6 +152,25 @@ struct fire_relaxation {
   }
 
  private:
+  // The explicit damped dynamics at fixed platen, breakage on, until no bond has broken for
+  // avalanche_quiet_steps steps: the avalanche as an explicit run lives it.
+  template <class Scene>
+  void avalanche(Scene& scene, typename Scene::value_type dt0, typename Scene::value_type offset) {
+    leapfrog<cundall_damping> lf{cundall_damping{options.avalanche_damping}};
+    std::size_t quiet = 0, count = scene.new_breaks().size();
+    for (std::size_t k = 0; quiet < options.avalanche_quiet_steps; ++k) {
+      if (k >= options.avalanche_max_steps)
+        throw numerical_error(detail::cat("FIRE: the dynamic avalanche at platen displacement ", -offset,
+                                          " m was still breaking bonds after ", k, " steps"));
+      lf.step(scene, dt0);
+      ++counters.dynamic_steps;
+      ++counters.iterations;
+      const std::size_t now = scene.new_breaks().size();
+      quiet = now == count ? quiet + 1 : 0;
+      count = now;
+    }
+  }
+
   template <class Scene>
   static void stop(Scene& scene) {
     auto& p = scene.particles();
@@ -173,10 +211,10 @@ struct fire_relaxation {
         }
       }
       if (worst2 <= tol * tol) return;
-      if (it >= options.max_iterations)
-        throw numerical_error(detail::cat("FIRE did not reach equilibrium in ", it, " iterations at platen displacement ",
-                                          -scene.top_offset(), " m (largest residual ", std::sqrt(worst2),
-                                          " N, tolerance ", tol, " N)"));
+      if (it >= options.max_iterations) {
+        ++counters.unconverged;
+        return;
+      }
       if (power > T(0)) {  // FIRE mixing: v <- (1 - alpha) v + alpha |v| F/|F|
         const T cv = T(1) - alpha;
         const T cf = f2 > T(0) ? alpha * std::sqrt(v2 / f2) : T(0);
