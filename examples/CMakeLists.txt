@@ -28,3 +28,28 @@ foreach(_src IN LISTS _examples)
     set_tests_properties("example: ${_name}" PROPERTIES LABELS "example" TIMEOUT 600)
   endif()
 endforeach()
+
+# ---- MPI campaign driver (issue 7; only with -DCRUSH_BUILD_MPI=ON) ---------------------------
+# crush-mpi runs `crush campaign` with the tests shared by MPI ranks; its test (label 'mpi')
+# compares a 2-rank run with the threaded one (tests/cli/test_campaign.py, class TestMpi).
+if(CRUSH_BUILD_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_executable(crush_mpi cli/mpi/crush_mpi.cpp)
+  set_target_properties(crush_mpi PROPERTIES OUTPUT_NAME crush-mpi)
+  target_link_libraries(crush_mpi PRIVATE crush::crush CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
+                                          MPI::MPI_CXX)
+  target_compile_definitions(crush_mpi PRIVATE CRUSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  crush_target_warnings(crush_mpi)
+  if(CRUSH_BUILD_TESTS)
+    find_program(CRUSH_MPI_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+    if(NOT CRUSH_MPI_PYTHON)
+      find_program(CRUSH_MPI_PYTHON NAMES python3 REQUIRED)
+    endif()
+    add_test(NAME "mpi: crush-mpi on 2 ranks writes the results of the threaded campaign"
+      COMMAND ${CRUSH_MPI_PYTHON} ${PROJECT_SOURCE_DIR}/tests/cli/test_campaign.py -v TestMpi
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties("mpi: crush-mpi on 2 ranks writes the results of the threaded campaign" PROPERTIES
+      LABELS "mpi" TIMEOUT 900
+      ENVIRONMENT "CRUSH_BIN=$<TARGET_FILE:crush_cli>;CRUSH_MPI_BIN=$<TARGET_FILE:crush_mpi>;MPIEXEC=${MPIEXEC_EXECUTABLE};CRUSH_SOURCE_DIR=${PROJECT_SOURCE_DIR};CRUSH_SANITIZED=$<BOOL:${CRUSH_SANITIZED}>")
+  endif()
+endif()

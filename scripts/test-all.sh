@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, then builds and runs every test:
-# the release build (unit, static, compile-fail, package-consumer, CLI and example tests) and
-# the AddressSanitizer + UndefinedBehaviorSanitizer build of the whole suite.
+# the release build (unit, static, compile-fail, package-consumer, CLI and example tests), the
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the whole suite, a short fuzz run of the
+# readers, the Weibull fits and the option parsing (scripts/fuzz.sh), and ThreadSanitizer on the
+# tests labelled 'threads'.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh build test bench plot
@@ -15,4 +17,22 @@ step "release build and tests"
 cmake --workflow --preset release
 step "sanitizer build (ASan + UBSan) and tests"
 cmake --workflow --preset sanitize
+
+step "fuzz targets (libFuzzer + ASan + UBSan, ${CRUSH_FUZZ_RUNS:-20000} executions each)"
+bash scripts/install-deps.sh fuzz
+CRUSH_FUZZ_NO_DEPS=1 bash scripts/fuzz.sh "${CRUSH_FUZZ_RUNS:-20000}"
+
+step "ThreadSanitizer build and the tests labelled 'threads'"
+# The label is carried by the campaign tests (tests/unit/campaign/link.cmake: test_campaign's
+# tests and 'cli: test_campaign'), so only their executables are built, not the whole tree.
+# Until they exist nothing carries the label, and the tsan preset's noTestsAction (error) would
+# fail the run: the step then says so and passes. Remove that tolerance once the campaign
+# tests are committed.
+cmake --preset tsan >/dev/null
+if cmake --build --preset tsan --target help | grep -Eq '^(\.\.\. )?test_campaign(:|$)'; then
+  cmake --build --preset tsan --target test_campaign crush_cli
+  ctest --preset tsan
+else
+  echo "no test carries the label 'threads' yet (test_campaign, issue 7): ThreadSanitizer step skipped"
+fi
 step "all tests passed"

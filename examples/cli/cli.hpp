@@ -28,6 +28,15 @@ CLI::App* add_campaign(CLI::App& root, int& status);
 CLI::App* add_calibrate(CLI::App& root, int& status);
 CLI::App* add_study(CLI::App& root, int& status);
 
+/// For unsigned options (counts, step numbers): CLI11 reads "-1" into an unsigned integer as
+/// 2^64 - 1, so a sign is refused before the conversion.
+inline const CLI::Validator non_negative_integer(
+    [](std::string& s) {
+      const auto k = s.find_first_not_of(" \t");
+      return k != std::string::npos && s[k] == '-' ? "must be a non-negative integer, got '" + s + "'" : std::string();
+    },
+    "UINT");
+
 /// A JSON number, or null for a value that is not finite (JSON has no NaN or infinity).
 inline nlohmann::json number(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);

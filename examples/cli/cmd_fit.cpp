@@ -398,11 +398,13 @@ CLI::App* add_fit(CLI::App& root, int& status) {
   sub->add_option("--regression", o->regression, "ls direction: y-on-x or x-on-y")
       ->check(CLI::IsMember({"y-on-x", "x-on-y"}));
   sub->add_option("--confidence", o->confidence, "two-sided confidence level (pivotal: 0.8, 0.9, 0.95, 0.98)");
-  auto* boot = sub->add_option("--bootstrap", o->bootstrap, "parametric-bootstrap resamples (bounds and p-values)");
+  auto* boot = sub->add_option("--bootstrap", o->bootstrap, "parametric-bootstrap resamples (bounds and p-values)")
+                   ->check(non_negative_integer);
   sub->add_option("--seed", o->seed, "seed of the bootstrap")->needs(boot);
   sub->add_flag("--sizes", o->sizes, "size effect: columns 'diameter' and 'strength', joint fit of Eq. 2");
   sub->add_option("--d0", o->d0, "reference diameter of --sizes (default: the tested size nearest the geometric mean)");
-  sub->add_option("--running", o->running, "running fits every N tests and the stabilisation point");
+  sub->add_option("--running", o->running, "running fits every N tests and the stabilisation point")
+      ->check(non_negative_integer);
   sub->add_option("--table", o->table, "write the survival table (CSV) for plotting");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([o, &status] {

@@ -83,6 +83,9 @@ int run_pack(const S& shape, const pack_args& a, const std::string& shape_name) 
     const std::size_t before = g.size();
     g = omit_sub_spheres(g, a.omit, e);
     omitted = before - g.size();
+    if (g.size() == 0)
+      throw usage_error("--omit " + detail::format_value(a.omit) + " removes all " + std::to_string(before) +
+                        " sub-spheres: nothing is left to bond");
   }
   if (a.orient) {
     random_engine e = make_stream(a.seed, 1);  // stream 1: orientation
@@ -158,9 +161,8 @@ CLI::App* add_pack(CLI::App& root, int& status) {
   auto a = std::make_shared<pack_args>();
   sub->add_option("--diameter", a->diameter, "grain diameter d in m (ellipsoid, mesh: volume-equivalent diameter)")->required();
   auto* r = sub->add_option("--radius", a->radius, "sub-sphere (mean) radius in m; alone: as many as fit");
-  auto* n = sub->add_option("--count", a->count, "number of sub-spheres; alone: the largest radius that fits");
-  (void)r;
-  (void)n;
+  auto* n = sub->add_option("--count", a->count, "number of sub-spheres; alone: the largest radius that fits")
+                ->check(non_negative_integer);
   sub->add_option("--shape", a->shape, "sphere (default), ellipsoid or mesh")->check(CLI::IsMember({"sphere", "ellipsoid", "mesh"}));
   sub->add_option("--axes", a->axes, "ellipsoid axis ratios a,b,c (scaled to the volume-equivalent --diameter)");
   sub->add_option("--mesh", a->mesh, "closed triangle mesh, .stl (ASCII or binary) or .obj; scaled to --diameter");
@@ -177,13 +179,20 @@ CLI::App* add_pack(CLI::App& root, int& status) {
   sub->add_flag("--keep-largest", a->keep_largest, "keep only the largest bonded fragment");
   sub->add_option("--out", a->out, "output directory (created)")->required();
   sub->add_flag("--json", a->json, "print a JSON summary");
-  sub->callback([a, &status] {
+  sub->callback([a, r, n, f, gap, &status] {
     pack_args& x = *a;
     if (!(x.diameter > 0) || !std::isfinite(x.diameter))
       throw usage_error("--diameter must be > 0 m, got " + detail::format_value(x.diameter));
-    if (x.radius == 0 && x.count == 0) throw usage_error("crush pack: give --radius, --count or both");
-    if (x.radius < 0 || !std::isfinite(x.radius))
+    if (r->count() == 0 && n->count() == 0) throw usage_error("crush pack: give --radius, --count or both");
+    if (x.out.empty()) throw usage_error("--out must name a directory, got ''");  // "" + "/" is the root
+    // 0 means "not given" inside pack_args; given explicitly it is a value out of the domain.
+    if (r->count() > 0 && !(x.radius > 0 && std::isfinite(x.radius)))
       throw usage_error("--radius must be > 0 m, got " + detail::format_value(x.radius));
+    if (n->count() > 0 && x.count == 0) throw usage_error("--count must be >= 1, got 0");
+    if (gap->count() > 0 && !(x.bond_gap >= 0))
+      throw usage_error("--bond-gap must be a finite gap >= 0 m, got " + detail::format_value(x.bond_gap));
+    if (f->count() > 0 && !(x.interaction_factor >= 1 && x.interaction_factor <= 2))
+      throw usage_error("--interaction-factor must be in [1, 2], got " + detail::format_value(x.interaction_factor));
     if (!(x.polydispersity >= 0 && x.polydispersity <= 0.9))
       throw usage_error("--polydispersity must be in [0, 0.9], got " + detail::format_value(x.polydispersity));
     if (!(x.omit >= 0 && x.omit < 1)) throw usage_error("--omit must be in [0, 1), got " + detail::format_value(x.omit));

@@ -189,10 +189,13 @@ CLI::App* add_test(CLI::App& root, int& status) {
   cmd->seed_opt = sub->get_option("--seed");
   sub->add_flag("--unbreakable", cmd->unbreakable, "No bond ever breaks (elastic checks)");
   sub->add_option("--curve", cmd->curve_path, "Write the force-displacement curve (CSV)");
-  sub->add_option("--curve-every", cmd->curve_every, "Steps between curve points (default: about 4000 points)");
+  sub->add_option("--curve-every", cmd->curve_every, "Steps between curve points (default: about 4000 points)")
+      ->check(non_negative_integer);
   sub->add_option("--events", cmd->events_path, "Write the break log (CSV)");
   sub->add_option("--vtk-dir", cmd->vtk_dir, "Write VTK frames (.vtp) into this folder");
-  sub->add_option("--vtk-every", cmd->vtk_every, "Steps between VTK frames")->capture_default_str();
+  sub->add_option("--vtk-every", cmd->vtk_every, "Steps between VTK frames")
+      ->check(non_negative_integer)
+      ->capture_default_str();
   sub->add_flag("--json", cmd->json, "Print the result as JSON");
   sub->add_flag("--converge-rate", cmd->converge,
                 "Halve the platen speed from --rate-start (default --velocity) until the median peak force "
@@ -202,6 +205,12 @@ CLI::App* add_test(CLI::App& root, int& status) {
   sub->add_option("--rate-samples", cmd->rate_samples, "Strength samples per speed (median)")->capture_default_str();
   sub->add_option("--rate-halvings", cmd->rate_halvings, "At most this many halvings")->capture_default_str();
   sub->callback([cmd, &status] {
+    // Values the options' types accept but the command cannot use (--vtk-every 0 divided by zero).
+    if (cmd->vtk_every == 0) throw usage_error("--vtk-every must be >= 1 step, got 0");
+    if (cmd->rate_samples < 1)
+      throw usage_error("--rate-samples must be >= 1, got " + std::to_string(cmd->rate_samples));
+    if (!(cmd->rate_start >= 0 && std::isfinite(cmd->rate_start)))
+      throw usage_error("--rate-start must be > 0 m/s (or 0: --velocity), got " + detail::format_value(cmd->rate_start));
     status = cmd->engine.precision == "float" ? cmd->run<float>() : cmd->run<double>();
   });
   return sub;

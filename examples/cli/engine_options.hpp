@@ -55,7 +55,7 @@ struct engine_options {
                     "Stop once the force is below this fraction of the peak and the grain has lost its "
                     "load path; 0 runs to the displacement cap")->capture_default_str();
     app->add_option("--max-strain", max_strain, "Displacement cap as a fraction of d")->capture_default_str();
-    app->add_option("--max-steps", max_steps, "Step limit (0: none)");
+    app->add_option("--max-steps", max_steps, "Step limit (0: none)")->check(non_negative_integer);
     app->add_option("--solver", solver, "Solver: leapfrog (YADE), verlet, euler (explicit), fire (quasi-static)")
         ->check(CLI::IsMember({"leapfrog", "verlet", "euler", "fire"}))->capture_default_str();
     app->add_option("--fire-increment", fire_increment, "FIRE platen increment per load step, as a fraction of d")
@@ -147,7 +147,10 @@ struct strength_options {
                                            m, " Pa and sd ", s, " Pa"));
       return uniform<T>(m - h, m + h);
     }
-    if (distribution == "constant") return constant<T>(m);
+    if (distribution == "constant") {
+      require_non_negative("--mean", m, "Pa");  // else refused later as "bond 0 normal strength"
+      return constant<T>(m);
+    }
     if (distribution == "lognormal") return lognormal<T>::from_mean_sd(m, s);
     return rectified_normal<T>(m, s);
   }

@@ -68,6 +68,14 @@ struct triangle_mesh {
 /// with a repeated vertex.
 template <std::floating_point T>
 triangle_mesh<T> weld_vertices(const triangle_mesh<T>& m) {
+  // Checked first: an index out of range is read out of bounds below, and a NaN key breaks the
+  // ordering of the map (both were reachable from mesh_shape's constructor).
+  for (std::size_t k = 0; k < m.vertices.size(); ++k)
+    if (!m.vertices[k].allFinite()) throw invalid_argument(detail::cat("triangle mesh: vertex ", k, " is not finite"));
+  for (std::size_t k = 0; k < m.triangles.size(); ++k)
+    for (auto i : m.triangles[k])
+      if (i >= m.vertices.size())
+        throw invalid_argument(detail::cat("triangle mesh: triangle ", k, " refers to vertex ", i, " of ", m.vertices.size()));
   triangle_mesh<T> out;
   std::map<std::array<T, 3>, std::uint32_t> index;
   std::vector<std::uint32_t> remap(m.vertices.size());
@@ -121,6 +129,7 @@ class mesh_shape {
   /// that the centroid is at the origin.
   static mesh_shape with_volume_diameter(triangle_mesh<T> mesh, T d) {
     require_positive("mesh grain diameter", d, "m");
+    mesh.validate();  // before the volume and the centroid read the triangles' vertices
     T v = mesh.signed_volume();
     if (v == T(0)) throw invalid_argument("triangle mesh: the enclosed volume is zero");
     mesh.translate(-mesh.centroid());
@@ -395,6 +404,10 @@ class mesh_shape {
 /// sphere (20 4^level triangles). Scaled to `radius`.
 template <std::floating_point T>
 triangle_mesh<T> make_icosphere(int level, T radius = T(1)) {
+  // 20 4^level triangles: level 9 is 5.2 million (hundreds of MB); beyond, the vertex indices
+  // and the memory run out.
+  require_in_range("icosphere level", level, 0, 9);
+  require_positive("icosphere radius", radius, "m");
   using V3 = vec3<T>;
   triangle_mesh<T> m;
   const T t = (T(1) + std::sqrt(T(5))) / T(2);

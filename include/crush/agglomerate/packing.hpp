@@ -291,6 +291,11 @@ packing_result<typename S::value_type> pack(const S& shape, const packing_option
 
   const W volume = static_cast<W>(shape.volume());
   const W inradius = static_cast<W>(shape.inradius());
+  // A grain so large or small that its volume overflows or underflows: every derived number
+  // (solid fraction, radii) would be inf, NaN or 0.
+  if (!(std::isfinite(volume) && volume >= std::numeric_limits<W>::min() && inradius > W(0)))
+    throw invalid_argument(cat("packing: the grain volume ", volume, " m^3 (inradius ", inradius,
+                               " m) is not representable in the scalar type"));
   const W p = static_cast<W>(opt.polydispersity);
   const W delta = static_cast<W>(opt.inflation);
   const W target = W(0.9) * delta;
@@ -316,15 +321,19 @@ packing_result<typename S::value_type> pack(const S& shape, const packing_option
   };
 
   const W R_req = static_cast<W>(opt.radius);
-  if (R_req > W(0) && R_req * (W(1) + p) > inradius)
+  // The packer keeps every sphere 0.1 delta r inside the boundary (see packing_options::inflation).
+  if (R_req > W(0) && R_req * (W(1) + p) * (W(1) + W(0.1) * delta) > inradius)
     throw packing_error(cat("sub-sphere radius ", R_req, " m", p > W(0) ? " (largest, with polydispersity, " : "",
                             p > W(0) ? detail::format_value(R_req * (W(1) + p)) + " m)" : std::string(),
                             " does not fit in the grain: the largest ball inside it has radius ", inradius, " m"),
-                        static_cast<double>(inradius / (W(1) + p)), opt.count > 0 ? 0 : 1);
+                        static_cast<double>(inradius / ((W(1) + p) * (W(1) + W(0.1) * delta))), opt.count > 0 ? 0 : 1);
 
   // The unit of length of the relaxation: the requested radius, or an estimate for the count.
-  const std::size_t n_guess = opt.count > 0 ? opt.count
-                                            : static_cast<std::size_t>(std::max<W>(1, W(0.5) * volume / (sphere_volume * R_req * R_req * R_req)));
+  const W n_estimate = opt.count > 0 ? W(0) : W(0.5) * volume / (sphere_volume * R_req * R_req * R_req);
+  if (!(n_estimate <= W(50'000'000)))  // the radius alone: the count it implies obeys the count limit
+    throw invalid_argument(cat("sub-sphere radius ", R_req, " m is too small for this grain: about ", n_estimate,
+                               " sub-spheres would be packed, more than 50000000"));
+  const std::size_t n_guess = opt.count > 0 ? opt.count : static_cast<std::size_t>(std::max<W>(1, n_estimate));
   std::size_t iterations = 0, relaxations = 0;
   const auto max_it = [&](std::size_t n) {
     return opt.max_iterations > 0 ? opt.max_iterations : std::size_t(60000) + 20 * n;

@@ -7,6 +7,7 @@
 #include <crush/contact/concepts.hpp>
 #include <crush/contact/kinematics.hpp>
 #include <crush/contact/material.hpp>
+#include <crush/core/error.hpp>
 
 #include <cmath>
 #include <concepts>
@@ -21,6 +22,12 @@ struct hertz_mindlin {
   struct params_type {
     T poisson_ratio = T(0.25);          // the elastic Poisson ratio (not YADE's ks/kn)
     T tan_friction = std::tan(T(0.5));
+
+    void validate() const {
+      if (!(poisson_ratio > T(-1) && poisson_ratio < T(0.5)))  // where E* and G* are positive
+        throw invalid_argument(detail::cat("Hertz-Mindlin Poisson ratio must be in (-1, 0.5), got ", poisson_ratio));
+      require_non_negative("contact tan(friction angle)", tan_friction);
+    }
   };
   struct contact_type {
     T e_star = 0;  // Pa, 1/E* = (1 - v1^2)/E1 + (1 - v2^2)/E2

@@ -6,6 +6,7 @@
 #include <crush/contact/failure.hpp>
 #include <crush/contact/kinematics.hpp>
 #include <crush/contact/material.hpp>
+#include <crush/core/error.hpp>
 #include <crush/contact/concepts.hpp>
 
 #include <cmath>
@@ -20,6 +21,8 @@ struct linear_friction {
 
   struct params_type {
     T tan_friction = std::tan(T(0.5));  // tan of the interparticle friction angle
+
+    void validate() const { require_non_negative("contact tan(friction angle)", tan_friction); }
   };
   struct contact_type {
     T kn = 0;  // N/m

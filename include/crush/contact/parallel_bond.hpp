@@ -8,6 +8,7 @@
 #include <crush/contact/failure.hpp>
 #include <crush/contact/kinematics.hpp>
 #include <crush/contact/material.hpp>
+#include <crush/core/error.hpp>
 #include <crush/core/vec3.hpp>
 
 #include <algorithm>
@@ -28,6 +29,13 @@ struct parallel_bond {
     T bond_young = T(0);          // Pa, E of the bond (kn_bar = E / (R1 + R2)); 0: the spheres' E
     T stiffness_ratio = T(4);     // kn_bar / ks_bar (4: the same ks/kn = 0.25 as YADE's default)
     T tan_friction = std::tan(T(0.5));  // of the parallel linear contact
+
+    void validate() const {
+      require_positive("parallel bond radius multiplier", radius_multiplier);
+      require_non_negative("parallel bond Young's modulus", bond_young, "Pa");
+      require_positive("parallel bond stiffness ratio kn/ks", stiffness_ratio);
+      require_non_negative("parallel bond tan(friction angle)", tan_friction);
+    }
   };
 
   struct bond_type {

@@ -8,6 +8,7 @@
 #include <crush/contact/failure.hpp>
 #include <crush/contact/kinematics.hpp>
 #include <crush/contact/material.hpp>
+#include <crush/core/error.hpp>
 #include <crush/core/vec3.hpp>
 
 #include <algorithm>
@@ -37,6 +38,12 @@ struct yade_cohesive {
     T alpha_kr = T(2);                        // YADE alphaKr: kr = alpha_kr ks R1 R2
     T alpha_ktw = T(2);                       // YADE alphaKtw: ktw = alpha_ktw ks R1 R2
     bond_reference reference = bond_reference::force_free;
+
+    void validate() const {
+      require_non_negative("bond tan(friction angle)", tan_friction);
+      require_non_negative("bond alpha_kr", alpha_kr);
+      require_non_negative("bond alpha_ktw", alpha_ktw);
+    }
   };
 
   /// Per-bond constants of one test.

@@ -203,7 +203,8 @@ triangle_mesh<T> parse_stl(const std::string& data, const std::string& source) {
   }
   std::size_t k = 0;
   while (k < data.size() && std::isspace(static_cast<unsigned char>(data[k]))) ++k;
-  if (data.compare(k, 5, "solid") == 0) return detail::read_stl_ascii<T>(data, source);
+  // The ASCII parser reads keywords in any case ("SOLID" too), so the detection does as well.
+  if (detail::iequals(std::string_view(data).substr(k, 5), "solid")) return detail::read_stl_ascii<T>(data, source);
   return detail::read_stl_binary<T>(data, source);  // reports the size mismatch
 }
 

@@ -27,6 +27,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -43,6 +44,13 @@ enum class broken_bond_rule {
   removed,  // nothing: the pair no longer interacts (plain sequentially linear analysis)
 };
 
+/// Which bonds break at once at a fixed displacement.
+enum class avalanche_rule {
+  most_overloaded,  // one at a time, the most overloaded first, re-solving after each (Rots 2008)
+  all_overloaded,   // every bond that fails at the event, and then every overloaded bond, at once
+                    // (what one step of the explicit solver does); far fewer solves for the flaws
+};
+
 /// How the factorisation follows the changes of the network.
 enum class factor_update {
   low_rank,     // rank-1 updates and downdates of the factor (Gill et al. 1974), refactorised
@@ -56,7 +64,8 @@ struct event_options {
   bool moments = false;                 // YADE's bending and twisting springs kr = ktw = alpha ks R1 R2
   T alpha_kr = T(2);                    // YADE alphaKr
   T alpha_ktw = T(2);                   // YADE alphaKtw
-  broken_bond_rule broken = broken_bond_rule::contact;
+  broken_bond_rule broken = broken_bond_rule::removed;
+  avalanche_rule avalanche = avalanche_rule::most_overloaded;
   factor_update update = factor_update::low_rank;
   std::uint64_t refactor_every = 1000;  // low_rank: at most this many modifications per factor
   T pivot_tolerance = T(0);             // 0: sqrt(u) (see sparse_ldlt and docs/event-driven.md)
@@ -83,7 +92,7 @@ struct event_stats {
   std::uint64_t settle_flips = 0;     // of which at a fixed displacement, after a break
   std::uint64_t pair_changes = 0;     // of which compression springs
   std::uint64_t settle_rounds = 0;    // Newton steps at fixed displacements
-  std::uint64_t solves = 0;           // solves of the two right-hand sides (state and direction)
+  std::uint64_t solves = 0;           // linear solves (the state and its rate; the state alone in settling)
   std::uint64_t factorizations = 0;   // numeric factorisations (the first one is the constructor's)
   std::uint64_t rank1 = 0;            // rank-1 modifications of the factor
   std::uint64_t residual_refactorizations = 0;  // of the factorisations: a residual check failed
@@ -179,6 +188,15 @@ class event_driven_test {
   /// numeric factorisation.
   double analysis_seconds() const noexcept { return analysis_seconds_; }
   double factorization_seconds() const noexcept { return factor_seconds_; }
+  /// For benchmarks and diagnostics: the factor of the intact network with its first contacts,
+  /// the matrix it factorises (values in the factor's upper-triangle pattern) and the reference
+  /// magnitudes of the unknowns that the null-pivot test uses.
+  const sparse_ldlt<T>& initial_factor() const noexcept { return start_.factor; }
+  const std::vector<T>& initial_matrix() const noexcept { return start_.ax; }
+  const std::vector<T>& unknown_scales() const noexcept { return scale_; }
+  /// The first of the six unknowns (u_x, u_y, u_z, R theta_x, R theta_y, R theta_z) of a sub-sphere
+  /// in the factor's (fill-reducing) order.
+  index first_unknown(std::size_t sphere) const { return base_.at(sphere); }
 
  private:
   // ---- strength-independent data ---------------------------------------------------------------
@@ -540,10 +558,10 @@ class event_driven_test {
     }
   }
 
-  // Largest residual r = b - K x relative to scale = |b| + k_max |x| (a normwise backward error).
-  T residual(const work& w, const T* x, const T* b, T* r, T& scale) const {
+  // Largest residual r = b - K x relative to scale = |b| + k_max |x| (a normwise backward error);
+  // r holds K x on entry.
+  T residual(const T* x, const T* b, T* r, T& scale) const {
     const std::size_t nd = unknowns();
-    w.factor.multiply(w.ax, x, r);
     T worst = T(0), bmax = T(0), xmax = T(0);
     for (std::size_t k = 0; k < nd; ++k) {
       r[k] = b[k] - r[k];
@@ -572,14 +590,23 @@ class event_driven_test {
     load(w, f, f1);
     T e0 = T(0), e1 = T(0), scale0 = T(0), scale1 = T(0);
     auto check = [&] {
-      e0 = residual(w, x, f, w.res.data(), scale0);
-      e1 = with_rate ? residual(w, x + nd, f1, w.res.data() + nd, scale1) : T(0);
+      if (with_rate) w.factor.multiply2(w.ax, x, x + nd, w.res.data(), w.res.data() + nd);
+      else w.factor.multiply(w.ax, x, w.res.data());
+      e0 = residual(x, f, w.res.data(), scale0);
+      e1 = with_rate ? residual(x + nd, f1, w.res.data() + nd, scale1) : T(0);
       if (!with_rate) std::fill(w.res.begin() + static_cast<std::ptrdiff_t>(nd), w.res.end(), T(0));
       return e0 <= resid_tol_ && e1 <= resid_tol_;
     };
+    // The state is solved as an increment from the previous one, x = u + K^-1 (f - K u): the
+    // pinned (floppy) unknowns keep their values, so that a floating piece stays where it was
+    // instead of jumping to an arbitrary representative (its contacts would flicker). The rate's
+    // floppy components are zero: nothing drives them.
     auto attempt = [&](bool refine) {
-      std::copy(f, f + m * nd, x);
+      w.factor.multiply(w.ax, w.u.data(), x);
+      for (std::size_t k = 0; k < nd; ++k) x[k] = f[k] - x[k];
+      if (with_rate) std::copy(f1, f1 + nd, x + nd);
       w.factor.solve_in_place(x, m);
+      for (std::size_t k = 0; k < nd; ++k) x[k] += w.u[k];
       ++w.stats.solves;
       bool good = check();
       if (refine && !good) {  // one step of iterative refinement
@@ -822,7 +849,7 @@ class event_driven_test {
       res_.stability_limit = T(0);
       detail::call_start(obs_, view_);
       stop_reason reason = stop_reason::displacement_cap;
-      bool stopped = report() ? false : true;
+      bool stopped = !report();
       if (stopped) reason = stop_reason::observer;
       else if (auto r = after_report()) {
         stopped = true;
@@ -871,19 +898,41 @@ class event_driven_test {
           continue;
         }
         // A bond reached its criterion: break it, then the avalanche at this displacement.
-        std::size_t b = ev.which;
-        failure_mode mode = ev.mode;
+        group_.assign(1, {ev.which, ev.mode});
+        if (t_.ev_.avalanche == avalanche_rule::all_overloaded) group_ = ties_;
         std::optional<stop_reason> r;
         for (;;) {
-          break_bond(b, mode);
+          save_state();
+          // Many breaks at once: a new factorisation is cheaper than their rank-1 downdates
+          // (measured costs of both in this run; the constructor's factorisation to start).
+          if (group_.size() > 1) {
+            const double per_term = w_.stats.rank1 > 0 ? w_.stats.update_seconds / static_cast<double>(w_.stats.rank1)
+                                                       : t_.factor_seconds_ / 400.0;
+            if (static_cast<double>(group_.size() * static_cast<std::size_t>(t_.bond_terms())) * per_term >
+                t_.factor_seconds_)
+              w_.dirty = true;
+          }
+          for (const auto& [b, mode] : group_) break_bond(b, mode);
           t_.solve(w_);
-          if (settle_contacts()) t_.solve(w_);  // the rate of the settled configuration
+          bool away = runaway();
+          if (!away) {
+            const int settled = settle_contacts();
+            away = settled < 0;
+            if (settled > 0) t_.solve(w_);  // the rate of the settled configuration
+          }
+          if (away) {  // the new equilibrium lies beyond the linear model: end before these breaks
+            restore_state();
+            w_.stats.mechanism = describe_runaway();
+            if (t_.ev_.throw_on_mechanism) throw mechanism_error(w_.stats.mechanism);
+            r = dropped() && t_.load_path_lost(w_) ? stop_reason::load_path_lost : stop_reason::mechanism;
+            break;
+          }
           if (!report()) {
             r = stop_reason::observer;
             break;
           }
           if ((r = after_report())) break;
-          if (!most_overloaded(b, mode)) break;
+          if (!overloaded()) break;
         }
         if (r) {
           reason = *r;
@@ -1008,9 +1057,11 @@ class event_driven_test {
 
     // The next event from D along the current configuration: a contact joining or leaving, the
     // first bond failure, or the displacement cap. Ties go to contacts.
-    next_event find_next() const {
+    next_event find_next() {
       next_event best{t_.cap_};
       std::pair<T, T> best_key{};
+      const bool collect = t_.ev_.avalanche == avalanche_rule::all_overloaded;
+      if (collect) candidates_.clear();
       const T D = w_.D;
       const T tol_l = length_tolerance(), tol_r = rate_tolerance();
       auto consider = [&](bool on, T o, T o1, event_kind join, event_kind leave, std::size_t which) {
@@ -1031,15 +1082,18 @@ class event_driven_test {
         consider(w_.bottom_on[s] != 0, -w_.u[z] - t_.gap_bottom_[s], -w_.u1[z], event_kind::bottom_join,
                  event_kind::bottom_leave, s);
       }
+      // One path for every bond, to the first platen event or the cap, so that bonds failing at
+      // the same displacement (flaws at x = 0) are seen as ties.
+      const T h = best.D - D;
       for (std::size_t b = 0; b < t_.geo_.size(); ++b) {
         const bond_geo& g = t_.geo_[b];
         if (w_.intact_mask[b]) {
-          const T h = best.D - D;
           const detail::demand_path<T> p = t_.bond_path(g, t_.bond_delta(g, w_.u), t_.bond_delta(g, w_.u1), h,
                                                         st_.normal[b], st_.shear[b], tol_l, tol_r);
           const auto [x, mode] = detail::first_failure(t_.crit_, p);
           if (x <= T(1)) {
             const T at = D + x * h;
+            if (collect) candidates_.push_back({at, b, mode});
             if (at < best.D) {
               best = {at, event_kind::bond, b, mode};
               best_key = tie_key(p, x, h, mode);
@@ -1059,6 +1113,12 @@ class event_driven_test {
         }
       }
       if (best.D >= t_.cap_ && best.kind != event_kind::cap) best = next_event{t_.cap_};
+      if (collect && best.kind == event_kind::bond) {  // the bonds failing at the same displacement
+        ties_.clear();
+        const T slack = T(8) * std::numeric_limits<T>::epsilon() * std::abs(best.D);
+        for (const auto& c : candidates_)
+          if (c.at <= best.D + slack) ties_.emplace_back(c.which, c.mode);
+      }
       return best;
     }
 
@@ -1155,39 +1215,59 @@ class event_driven_test {
           if (!w_.intact_mask[b]) out.push_back({event_kind::pair_join, event_kind::pair_leave, b});
     }
 
-    // Returns whether any contact changed (the rate w_.u1 is then stale).
-    bool settle_contacts() {
+    // Returns 1 if a contact changed (the rate w_.u1 is then stale), 0 if none did, -1 if the
+    // iterates ran away beyond the free travel (see runaway()).
+    int settle_contacts() {
       std::vector<contact_ref>& cs = contacts_;
       candidates(cs);
+      last_d_.assign(cs.size(), T(0));
       const std::size_t limit = 4 * cs.size() + 64;
       std::vector<T>& u0 = old_u_;
       std::vector<T>& dir = dir_;
       std::vector<T>& y = ky_;
       bool at_solution = true;  // w_.u solves the quadratic model of the current active set
       for (std::size_t it = 0;; ++it) {
-        // The active set of the Newton step: the contacts that overlap at the current point.
+        // The active set of the Newton step: the contacts that overlap at the current point; one
+        // on the boundary (|o| within the resolution, where a damped step stopped) follows the
+        // direction of the last step, so that the next step does not run into it again.
         const T tol_l = length_tolerance();
         std::size_t flips = 0;
-        for (const contact_ref& c : cs) {
+        last_d_.resize(cs.size(), T(0));
+        for (std::size_t q = 0; q < cs.size(); ++q) {
+          const contact_ref& c = cs[q];
           const T o = overlap_of(c, w_.u);
           const bool on = closed(c);
-          if (on ? o < -tol_l : o > tol_l) {
+          bool want = on;
+          if (o > tol_l) want = true;
+          else if (o < -tol_l) want = false;
+          else if (last_d_[q] > T(0)) want = true;
+          else if (last_d_[q] < T(0)) want = false;
+          if (want != on) {
             flip_contact(next_event{w_.D, on ? c.leave : c.join, c.which});
             ++flips;
           }
         }
         w_.stats.settle_flips += flips;
-        if (flips == 0 && at_solution) return it > 0;
+        if (flips == 0 && at_solution) return it > 0 ? 1 : 0;
         if (it >= limit)
           throw numerical_error(detail::cat("event-driven test: the contacts do not settle at a platen displacement of ",
                                             w_.D, " m after ", it, " Newton steps"));
         u0 = w_.u;
         t_.solve(w_, false);  // the Newton point
         ++w_.stats.settle_rounds;
+        if (runaway()) return -1;
         // Exact line search on E along u0 -> u_N: E'(s) = g0 + s h + sum_c k_c max(0, o_c + s d_c) d_c.
         const std::size_t nd = w_.u.size();
         dir.resize(nd);
-        for (std::size_t k = 0; k < nd; ++k) dir[k] = w_.u[k] - u0[k];
+        T dmax = T(0);
+        for (std::size_t k = 0; k < nd; ++k) {
+          dir[k] = w_.u[k] - u0[k];
+          dmax = std::max(dmax, std::abs(dir[k]));
+        }
+        if (dmax <= tol_l) {  // the step is below the resolution: u0 was the solution already
+          at_solution = true;
+          continue;
+        }
         y.resize(nd);
         t_.bond_product(w_, dir, y);  // K_bonds dir
         T g0 = T(0), h = T(0);
@@ -1196,9 +1276,11 @@ class event_driven_test {
           h += y[k] * dir[k];
         }
         segs_.clear();
-        for (const contact_ref& c : cs) {
+        for (std::size_t q = 0; q < cs.size(); ++q) {
+          const contact_ref& c = cs[q];
           const T o0 = overlap_of(c, u0), o1 = overlap_of(c, w_.u);
           const T d = o1 - o0;
+          last_d_[q] = d;
           if (d == T(0) && !(o0 > T(0))) continue;
           segs_.push_back({o0, d, stiffness_of(c)});
         }
@@ -1216,7 +1298,7 @@ class event_driven_test {
     struct segment {
       T o, d, k;
     };
-    T line_search(T g0, T h) const {
+    T line_search(T g0, T h) {
       auto slope = [&](T s) {
         T e = g0 + s * h;
         for (const segment& q : segs_) {
@@ -1249,6 +1331,62 @@ class event_driven_test {
       return T(1);
     }
 
+    // The state before a group of breaks, to end the test there if their equilibrium lies beyond
+    // the linear model.
+    void save_state() {
+      saved_u_ = w_.u;
+      saved_u1_ = w_.u1;
+      saved_top_ = w_.top_on;
+      saved_bottom_ = w_.bottom_on;
+      saved_pair_ = w_.pair_on;
+      saved_c_ = w_.pair_c;
+      saved_last_ = {last_break_, last_break_d_};
+    }
+    void restore_state() {
+      w_.u = saved_u_;
+      w_.u1 = saved_u1_;
+      w_.top_on = saved_top_;
+      w_.bottom_on = saved_bottom_;
+      w_.pair_on = saved_pair_;
+      w_.pair_c = saved_c_;
+      for (const auto& [b, mode] : group_) {
+        if (mode == failure_mode::tension) --res_.bonds_broken_tension;
+        else --res_.bonds_broken_shear;
+        w_.mode[b] = static_cast<std::uint8_t>(failure_mode::intact);
+        w_.intact_mask[b] = 1;
+        ++w_.intact;
+        --w_.stats.breaks;
+        queued_.pop_back();
+      }
+      std::tie(last_break_, last_break_d_) = saved_last_;
+      w_.dirty = true;  // the factor is that of the broken state; refactorise should anyone solve
+    }
+    // A re-solve at fixed D that moves a sub-sphere by more than the free travel (the smallest
+    // radius by default) is a snap-through the linear model cannot follow: a near-mechanism whose
+    // motion would bring spheres into contacts the model does not have, with rotations no longer
+    // small.
+    bool runaway() {
+      T jump = T(0);
+      for (std::size_t s = 0; s < t_.grain_.size(); ++s) {
+        const T d = (t_.translation(w_.u, t_.base_[s]) - t_.translation(saved_u_, t_.base_[s])).norm();
+        if (d > jump) {
+          jump = d;
+          runaway_sphere_ = s;
+        }
+      }
+      runaway_jump_ = jump;
+      return jump > t_.free_travel_;
+    }
+    std::string describe_runaway() const {
+      const auto& g = t_.geo_[group_.front().first];
+      return detail::cat("event-driven test: the bonded network became a mechanism at a platen displacement of ",
+                         w_.D, " m: breaking bond ", group_.front().first, " (sub-spheres ", g.i, "-", g.j, ")",
+                         group_.size() > 1 ? detail::cat(" and ", group_.size() - 1, " more") : std::string(),
+                         " would move sub-sphere ", runaway_sphere_, " by ", runaway_jump_,
+                         " m at fixed displacement, more than the free travel ", t_.free_travel_,
+                         " m (a snap-through beyond the linear model); the test ends before that break");
+    }
+
     void break_bond(std::size_t b, failure_mode mode) {
       const bond_geo& g = t_.geo_[b];
       ++w_.stats.breaks;
@@ -1278,13 +1416,15 @@ class event_driven_test {
       t_.change_bond(w_, b, keep ? 1 : 0, t_.bond_terms(), T(-1));
     }
 
-    // The bond most overloaded at the current D: the smallest factor lambda by which its forces
-    // would have to be scaled to reach its criterion (Rots et al. 2008); flaws (lambda = 0) by the
-    // larger demand, then by index. False if no bond is overloaded.
-    bool most_overloaded(std::size_t& which, failure_mode& mode) const {
-      bool found = false;
+    // The bonds to break next at the current D (false if none is overloaded): the most
+    // overloaded, with the smallest factor lambda by which its forces would have to be scaled to
+    // reach its criterion (Rots et al. 2008; flaws, lambda = 0, by the larger demand, then by
+    // index), or with avalanche_rule::all_overloaded every overloaded bond.
+    bool overloaded() {
+      group_.clear();
       T best_l = T(0), best_d = T(0);
       const T tol_l = length_tolerance();
+      const bool all = t_.ev_.avalanche == avalanche_rule::all_overloaded;
       for (std::size_t b = 0; b < t_.geo_.size(); ++b) {
         if (!w_.intact_mask[b]) continue;
         const bond_geo& g = t_.geo_[b];
@@ -1294,17 +1434,19 @@ class event_driven_test {
         const bond_demand<T> now = p.at(T(1));
         const failure_mode m = t_.crit_(now);
         if (m == failure_mode::intact) continue;
+        if (all) {
+          group_.emplace_back(b, m);
+          continue;
+        }
         const T l = detail::first_failure(t_.crit_, p).first;
         const T dem = std::max(now.tension, now.shear);
-        if (!found || l < best_l || (l == best_l && dem > best_d)) {
-          found = true;
+        if (group_.empty() || l < best_l || (l == best_l && dem > best_d)) {
           best_l = l;
           best_d = dem;
-          which = b;
-          mode = m;
+          group_.assign(1, {b, m});
         }
       }
-      return found;
+      return !group_.empty();
     }
 
     void finish(stop_reason reason) {
@@ -1332,10 +1474,21 @@ class event_driven_test {
     test_result<T> res_;
     step_info<T> info_;
     std::vector<break_info<T>> queued_;
-    std::vector<next_event> flips_;
     std::vector<contact_ref> contacts_;
-    std::vector<T> old_u_, dir_, ky_, breaks_;
+    std::vector<T> old_u_, dir_, ky_, breaks_, last_d_;
     std::vector<segment> segs_;
+    struct candidate {
+      T at;
+      std::size_t which;
+      failure_mode mode;
+    };
+    std::vector<candidate> candidates_;
+    std::vector<std::pair<std::size_t, failure_mode>> group_, ties_;
+    std::vector<T> saved_u_, saved_u1_, saved_c_;
+    std::vector<std::uint8_t> saved_top_, saved_bottom_, saved_pair_;
+    std::pair<std::size_t, T> saved_last_{};
+    std::size_t runaway_sphere_ = 0;
+    T runaway_jump_ = T(0);
     std::uint64_t steps_ = 0;
     T peak_ = T(0), peak_disp_ = T(0);
     std::size_t last_break_ = ~std::size_t{0};

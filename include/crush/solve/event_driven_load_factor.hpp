@@ -147,7 +147,14 @@ std::pair<T, failure_mode> first_failure(const Criterion& crit, const demand_pat
     const T right = k < n ? roots[k] : T(1);
     if (right > left) {
       const failure_mode m = crit(p.at(left + T(0.5) * (right - left)));
-      if (m != failure_mode::intact) return {left, m};
+      if (m != failure_mode::intact) {
+        // The mode at the onset, just beyond `left` (a criterion that names the mode by the
+        // larger demand ratio may switch modes inside the piece).
+        const T eps = std::numeric_limits<T>::epsilon();
+        const T just = left + std::min(T(0.5) * (right - left), std::max(T(1e-6) * (right - left), T(16) * eps));
+        const failure_mode onset = crit(p.at(just));
+        return {left, onset != failure_mode::intact ? onset : m};
+      }
     }
     left = std::max(left, right);
   }

@@ -75,6 +75,8 @@ struct scene_parameters {
       throw invalid_argument(detail::cat("platen Young's modulus must be > 0, got ", platen_young, " Pa"));
     require_in_range("platen friction angle", platen_friction_angle, T(0), T(1.5707963), "rad");
     require_positive("Verlet skin fraction", verlet_skin);
+    if constexpr (requires { bond.validate(); }) bond.validate();
+    if constexpr (requires { contact.validate(); }) contact.validate();
   }
 };
 
@@ -158,9 +160,12 @@ class scene {
   T bottom_platen() const noexcept { return z_bottom0_ + du_bottom_; }  // m
   T top_offset() const noexcept { return du_top_; }  // m, < 0 once the platen has moved down
   T bottom_offset() const noexcept { return du_bottom_; }
-  void set_top_platen(T z) noexcept { du_top_ = z - z_top0_; }
+  void set_top_platen(T z) noexcept { set_top_offset(z - z_top0_); }
   void set_bottom_platen(T z) noexcept { du_bottom_ = z - z_bottom0_; }
-  void set_top_offset(T du) noexcept { du_top_ = du; }
+  void set_top_offset(T du) noexcept {
+    du_top_ = du;
+    du_top_carry_ = T(0);
+  }
   /// Overlap of sphere s with the top / bottom platen (m; > 0 in contact).
   T top_overlap(std::size_t s) const noexcept { return (p_.u[s].z() - du_top_) - gap_top_[s]; }
   T bottom_overlap(std::size_t s) const noexcept { return (du_bottom_ - p_.u[s].z()) - gap_bottom_[s]; }
@@ -168,7 +173,16 @@ class scene {
   /// the spheres, as YADE's NewtonIntegrator moves a body of imposed velocity.
   T top_velocity() const noexcept { return top_velocity_; }
   void set_top_velocity(T v) noexcept { top_velocity_ = v; }
-  void drift_platens(T dt) noexcept { du_top_ += top_velocity_ * dt; }
+  /// Moves the top platen by v dt, with Kahan's compensated summation (Higham, "Accuracy and
+  /// Stability of Numerical Algorithms", 4.3): a plain sum loses every step below half an ulp of
+  /// the offset, so in float a platen stalled after ~2^24 steps of any speed (a run that never
+  /// reached its displacement cap); the carry keeps the travel exact to an ulp at any step count.
+  void drift_platens(T dt) noexcept {
+    const T y = top_velocity_ * dt - du_top_carry_;
+    const T t = du_top_ + y;
+    du_top_carry_ = (t - du_top_) - y;
+    du_top_ = t;
+  }
   T initial_gap() const noexcept { return z_top0_ - z_bottom0_; }  // m, platen gap at the start
   T top_platen_start() const noexcept { return z_top0_; }
 
@@ -643,6 +657,7 @@ class scene {
 
   // platens
   T z_bottom0_ = T(0), z_top0_ = T(0), du_top_ = T(0), du_bottom_ = T(0), top_velocity_ = T(0);
+  T du_top_carry_ = T(0);  // m, the rounding drift_platens still owes du_top_ (Kahan)
   std::vector<T> gap_top_, gap_bottom_;  // m, distance of each sphere to the platens at the start
   std::vector<T> platen_kn_, platen_ks_;
   [[no_unique_address]] std::conditional_t<Features.platen_friction, std::vector<vec3<T>>, detail::absent>

@@ -385,24 +385,35 @@ class sparse_ldlt {
   }
 
   /// Solves A x = b for `m` right-hand sides stored one after the other (length m n each), in
-  /// place. Pinned unknowns get x = 0.
+  /// place. Pinned unknowns get x = 0. Two right-hand sides share each sweep over L (the solve is
+  /// bound by reading L).
   void solve_in_place(T* b, std::size_t m) const {
     const std::size_t un = static_cast<std::size_t>(n_);
-    for (std::size_t c = 0; c < m; ++c) {
-      T* x = b + c * un;
-      for (std::size_t k = 0; k < un; ++k)
-        if (pinned_[k]) x[k] = T(0);
-      for (index j = 0; j < n_; ++j) {  // L y = b
-        const T xj = x[uz(j)];
-        if (xj == T(0)) continue;
-        for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) x[uz(li_[uz(p)])] -= lx_[uz(p)] * xj;
+    for (std::size_t c = 0; c < m; c += 2) {
+      if (c + 1 < m) solve2(b + c * un, b + (c + 1) * un);
+      else solve1(b + c * un);
+    }
+  }
+
+  /// y = A x for two vectors at once (one sweep over A).
+  void multiply2(const std::vector<T>& ax, const T* x0, const T* x1, T* y0, T* y1) const {
+    std::fill(y0, y0 + n_, T(0));
+    std::fill(y1, y1 + n_, T(0));
+    for (index j = 0; j < n_; ++j) {
+      const T a0 = x0[uz(j)], a1 = x1[uz(j)];
+      T s0 = T(0), s1 = T(0);
+      for (index p = ap_[uz(j)]; p < ap_[uz(j) + 1]; ++p) {
+        const std::size_t i = uz(ai_[uz(p)]);
+        const T v = ax[uz(p)];
+        y0[i] += v * a0;
+        y1[i] += v * a1;
+        if (i != uz(j)) {
+          s0 += v * x0[i];
+          s1 += v * x1[i];
+        }
       }
-      for (std::size_t k = 0; k < un; ++k) x[k] = pinned_[k] ? T(0) : x[k] / d_[k];  // D z = y
-      for (index j = n_ - 1; j >= 0; --j) {  // L^T x = z
-        T s = x[uz(j)];
-        for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) s -= lx_[uz(p)] * x[uz(li_[uz(p)])];
-        x[uz(j)] = pinned_[uz(j)] ? T(0) : s;
-      }
+      y0[uz(j)] += s0;
+      y1[uz(j)] += s1;
     }
   }
 
@@ -428,6 +439,54 @@ class sparse_ldlt {
 
  private:
   static constexpr std::size_t uz(index i) noexcept { return static_cast<std::size_t>(i); }
+
+  void solve1(T* x) const {
+    const std::size_t un = static_cast<std::size_t>(n_);
+    for (std::size_t k = 0; k < un; ++k)
+      if (pinned_[k]) x[k] = T(0);
+    for (index j = 0; j < n_; ++j) {  // L y = b
+      const T xj = x[uz(j)];
+      if (xj == T(0)) continue;
+      for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) x[uz(li_[uz(p)])] -= lx_[uz(p)] * xj;
+    }
+    for (std::size_t k = 0; k < un; ++k) x[k] = pinned_[k] ? T(0) : x[k] / d_[k];  // D z = y
+    for (index j = n_ - 1; j >= 0; --j) {  // L^T x = z
+      T s = x[uz(j)];
+      for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) s -= lx_[uz(p)] * x[uz(li_[uz(p)])];
+      x[uz(j)] = pinned_[uz(j)] ? T(0) : s;
+    }
+  }
+
+  void solve2(T* x, T* y) const {
+    const std::size_t un = static_cast<std::size_t>(n_);
+    for (std::size_t k = 0; k < un; ++k)
+      if (pinned_[k]) x[k] = y[k] = T(0);
+    for (index j = 0; j < n_; ++j) {
+      const T xj = x[uz(j)], yj = y[uz(j)];
+      if (xj == T(0) && yj == T(0)) continue;
+      for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) {
+        const std::size_t i = uz(li_[uz(p)]);
+        const T l = lx_[uz(p)];
+        x[i] -= l * xj;
+        y[i] -= l * yj;
+      }
+    }
+    for (std::size_t k = 0; k < un; ++k) {
+      x[k] = pinned_[k] ? T(0) : x[k] / d_[k];
+      y[k] = pinned_[k] ? T(0) : y[k] / d_[k];
+    }
+    for (index j = n_ - 1; j >= 0; --j) {
+      T s = x[uz(j)], t = y[uz(j)];
+      for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) {
+        const std::size_t i = uz(li_[uz(p)]);
+        const T l = lx_[uz(p)];
+        s -= l * x[i];
+        t -= l * y[i];
+      }
+      x[uz(j)] = pinned_[uz(j)] ? T(0) : s;
+      y[uz(j)] = pinned_[uz(j)] ? T(0) : t;
+    }
+  }
 
   // Column step of method C1 for modifications 0..k-1 of column j (entries c0..c1): w_m -= p_m l,
   // l += beta_m w_m, in the order of the modifications.

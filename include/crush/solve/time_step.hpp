@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <limits>
 #include <vector>
 
 namespace crush {
@@ -162,7 +163,20 @@ template <class Scene, class Integrator>
 typename Scene::value_type stability_limit(const Scene& scene, const Integrator& integrator,
                                            typename Scene::value_type platen_reach) {
   using T = typename Scene::value_type;
+  // Local damping outside [0, 1) makes the factor below NaN (lambda < -1) or the run unstable at
+  // any step (lambda < 0 feeds energy in): refused, not turned into a limit nothing exceeds.
+  if constexpr (requires { integrator.damping.coefficient(); }) {
+    const double lambda = integrator.damping.coefficient();
+    if (!(lambda >= 0.0 && lambda < 1.0))
+      throw invalid_argument(detail::cat("local damping coefficient must be in [0, 1), got ", lambda));
+  }
   const T w2 = max_squared_frequency(scene, platen_reach);
+  // A stiffness or mass that overflowed the scalar type (E R squared in the harmonic mean, a
+  // radius cubed to 0) gives inf or NaN here; NaN would compare as "no limit" and let the run go on.
+  if (!std::isfinite(w2))
+    throw invalid_argument(detail::cat(
+        "stability limit: the linearised stiffness of the scene is not finite (omega_max^2 = ", w2,
+        " 1/s^2): Young's moduli, radii or densities overflow or underflow the scalar type"));
   if (!(w2 > T(0))) return std::numeric_limits<T>::infinity();
   return T(2) / std::sqrt(w2) * static_cast<T>(integrator.stability_factor());
 }
