@@ -25,14 +25,7 @@ CRUSH_FUZZ_NO_DEPS=1 bash scripts/fuzz.sh "${CRUSH_FUZZ_RUNS:-20000}"
 step "ThreadSanitizer build and the tests labelled 'threads'"
 # The label is carried by the campaign tests (tests/unit/campaign/link.cmake: test_campaign's
 # tests and 'cli: test_campaign'), so only their executables are built, not the whole tree.
-# Until they exist nothing carries the label, and the tsan preset's noTestsAction (error) would
-# fail the run: the step then says so and passes. Remove that tolerance once the campaign
-# tests are committed.
 cmake --preset tsan >/dev/null
-if cmake --build --preset tsan --target help | grep -Eq '^(\.\.\. )?test_campaign(:|$)'; then
-  cmake --build --preset tsan --target test_campaign crush_cli
-  ctest --preset tsan
-else
-  echo "no test carries the label 'threads' yet (test_campaign, issue 7): ThreadSanitizer step skipped"
-fi
+cmake --build --preset tsan --target test_campaign crush_cli
+ctest --preset tsan
 step "all tests passed"

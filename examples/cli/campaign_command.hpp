@@ -60,7 +60,7 @@ struct campaign_command {
   bool no_plots = false;
   std::size_t every = 50;
   double progress_interval = -1;
-  engine_options engine;
+  engine_options engine = engine_options::for_campaigns();  // event solver with moments
   strength_options strength;
   std::vector<std::string> command_line;
 
@@ -183,6 +183,10 @@ struct campaign_command {
     if (engine.solver == "fire") {
       p.set("--fire-increment", engine.fire_increment);
       p.set("--fire-tolerance", engine.fire_tolerance);
+    }
+    if (engine.solver == "event") {
+      p.set("--event-avalanche", engine.event_avalanche);
+      p.set("--event-broken", engine.event_broken);
     }
     return p;
   }

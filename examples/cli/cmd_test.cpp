@@ -125,8 +125,10 @@ struct test_command {
                 << r.bonds_broken_shear << " shear)\n"
                 << "  fragments             " << r.fragments << ", largest " << r.largest_fragment_fraction
                 << " of the mass\n"
-                << "  steps                 " << r.steps << " of dt = " << r.dt << " s (stability limit " << r.stability_limit
-                << " s)\n"
+                << (engine.solver == "event" ? "  equilibrium states    " : "  steps                 ") << r.steps;
+      if (engine.solver != "event" && engine.solver != "fire")
+        std::cout << " of dt = " << r.dt << " s (stability limit " << r.stability_limit << " s)";
+      std::cout << "\n"
                 << "  stopped by            " << to_string(r.reason) << " after " << r.wall_seconds << " s\n";
     }
     return success;
@@ -207,6 +209,9 @@ CLI::App* add_test(CLI::App& root, int& status) {
   sub->callback([cmd, &status] {
     // Values the options' types accept but the command cannot use (--vtk-every 0 divided by zero).
     if (cmd->vtk_every == 0) throw usage_error("--vtk-every must be >= 1 step, got 0");
+    if (cmd->converge && (cmd->engine.solver == "fire" || cmd->engine.solver == "event"))
+      throw usage_error("--converge-rate needs an explicit solver (leapfrog, verlet or euler): --solver " +
+                        cmd->engine.solver + " is rate-free");
     if (cmd->rate_samples < 1)
       throw usage_error("--rate-samples must be >= 1, got " + std::to_string(cmd->rate_samples));
     if (!(cmd->rate_start >= 0 && std::isfinite(cmd->rate_start)))

@@ -39,6 +39,21 @@ struct engine_options {
   bool seat = false;
   double fire_increment = fire_options{}.increment_strain;
   double fire_tolerance = fire_options{}.force_tolerance;
+  std::string event_avalanche = "most-overloaded";
+  std::string event_broken = "removed";
+
+  /// The defaults of the commands that run many tests (campaign, calibrate, study): the
+  /// event-driven solver with bond moments, the only engine fast enough for the paper's 600-test
+  /// samples on two cores (about 1 s per test; FIRE 20-60 s, explicit with moments about 250 s)
+  /// and one whose accuracy docs/speed-accuracy.md measures. Without moments the bonded network
+  /// left after the flaws break is a mechanism (docs/engine.md). `crush test` keeps the paper's
+  /// YADE test (explicit leapfrog, no moments).
+  static engine_options for_campaigns() {
+    engine_options e;
+    e.solver = "event";
+    e.moments = true;
+    return e;
+  }
 
   void add_to(CLI::App* app) {
     app->add_option("--velocity", velocity, "Top platen speed (m/s)")->capture_default_str();
@@ -56,8 +71,16 @@ struct engine_options {
                     "load path; 0 runs to the displacement cap")->capture_default_str();
     app->add_option("--max-strain", max_strain, "Displacement cap as a fraction of d")->capture_default_str();
     app->add_option("--max-steps", max_steps, "Step limit (0: none)")->check(non_negative_integer);
-    app->add_option("--solver", solver, "Solver: leapfrog (YADE), verlet, euler (explicit), fire (quasi-static)")
-        ->check(CLI::IsMember({"leapfrog", "verlet", "euler", "fire"}))->capture_default_str();
+    app->add_option("--solver", solver,
+                    "Solver: leapfrog (YADE), verlet, euler (explicit), fire (quasi-static), event "
+                    "(event-driven sequentially linear)")
+        ->check(CLI::IsMember({"leapfrog", "verlet", "euler", "fire", "event"}))->capture_default_str();
+    app->add_option("--event-avalanche", event_avalanche,
+                    "Event solver: break the most overloaded bond and re-solve, or all overloaded at once")
+        ->check(CLI::IsMember({"most-overloaded", "all-overloaded"}))->capture_default_str();
+    app->add_option("--event-broken", event_broken,
+                    "Event solver: a broken bond is removed, or leaves a frictionless compression contact")
+        ->check(CLI::IsMember({"removed", "contact"}))->capture_default_str();
     app->add_option("--fire-increment", fire_increment, "FIRE platen increment per load step, as a fraction of d")
         ->capture_default_str();
     app->add_option("--fire-tolerance", fire_tolerance, "FIRE equilibrium tolerance (relative residual force)")
@@ -69,7 +92,9 @@ struct engine_options {
         ->check(CLI::IsMember({"force-free", "yade"}))->capture_default_str();
     app->add_option("--precision", precision, "Scalar type of the simulation")
         ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
-    app->add_flag("--moments", moments, "Bending and twisting springs in the bonds (YADE momentRotationLaw)");
+    app->add_flag("--moments,!--no-moments", moments,
+                  "Bending and twisting springs in the bonds (YADE momentRotationLaw); --no-moments: none")
+        ->capture_default_str();
     app->add_flag("--seat", seat, "Rotate the grain first to a stable seat (a local minimum of its height)");
   }
 
@@ -91,7 +116,11 @@ struct engine_options {
     s.integrator = solver == "verlet" ? integrator_kind::verlet
                  : solver == "euler"  ? integrator_kind::euler
                  : solver == "fire"   ? integrator_kind::fire
+                 : solver == "event"  ? integrator_kind::event
                                       : integrator_kind::leapfrog;
+    s.event.avalanche = event_avalanche == "all-overloaded" ? avalanche_rule::all_overloaded
+                                                            : avalanche_rule::most_overloaded;
+    s.event.broken = event_broken == "contact" ? broken_bond_rule::contact : broken_bond_rule::removed;
     s.fire.increment_strain = fire_increment;
     s.fire.force_tolerance = fire_tolerance;
     s.damping = static_cast<T>(damping);

@@ -15,8 +15,8 @@ test_result<T> run_recorded_test(const agglomerate<T>& grain, const bond_strengt
   dt_out = test.time_step();
   limit_out = test.stability_limit();
   rec.grain = &grain;
-  if (rec.want_curve && rec.curve_every == 0 && setup.integrator == integrator_kind::fire) {
-    rec.curve_every = 1;  // quasi-static: every load step
+  if (rec.want_curve && rec.curve_every == 0 && (setup.integrator == integrator_kind::fire || setup.integrator == integrator_kind::event)) {
+    rec.curve_every = 1;  // quasi-static: every load step (event: every equilibrium state)
   } else if (rec.want_curve && rec.curve_every == 0) {
     const T cap_time = setup.test.max_strain * test.diameter() / setup.test.velocity;
     rec.curve_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(cap_time / test.time_step() / T(4000)));

@@ -39,6 +39,28 @@ class TestCommand(CrushTestCase):
         s = run_json("test", "--spheres", SPHERES, "--bonds", BONDS_C, *FAST, "--seed", "1", "--json")
         self.assertEqual(s["strengths"], "rectified-normal")  # --seed asks for a fresh sample
 
+    def test_event_solver(self):
+        # The event-driven solver through the CLI: same grain and seed, a rate-free result whose
+        # curve has one row per equilibrium state, and a refusal of --converge-rate (rate-free).
+        curve = os.path.join(self.tmp, "curve_event.csv")
+        r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, "--solver", "event", "--moments",
+                     "--seed", "4", "--curve", curve, "--json")
+        self.assertEqual(r["solver"], "event")
+        self.assertGreater(r["peak_force"], 0)
+        self.assertEqual(r["dt"], 0)
+        self.assertEqual(r["bonds_broken"], r["bonds_broken_tension"] + r["bonds_broken_shear"])
+        with open(curve) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), r["steps"])
+        peak = max(float(x["force_top_N"]) for x in rows)
+        self.assertAlmostEqual(peak, r["peak_force"], delta=1e-12 * peak)
+        v = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, "--solver", "event", "--moments",
+                     "--seed", "4", "--velocity", "1e-2", "--json")
+        self.assertEqual(v["peak_force"], r["peak_force"])  # rate-free: the speed only labels time
+        code, _, err = run("test", "--spheres", SPHERES, "--bonds", BONDS, "--solver", "event", "--converge-rate")
+        self.assertEqual(code, 2)
+        self.assertIn("rate-free", err)
+
     def test_recorders(self):
         curve = os.path.join(self.tmp, "curve.csv")
         events = os.path.join(self.tmp, "events.csv")

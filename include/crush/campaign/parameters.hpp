@@ -245,6 +245,17 @@ void describe_setup(const test_setup<T>& s, campaign_parameters& p) {
     p.set("setup.fire.max_iterations", static_cast<std::uint64_t>(s.fire.max_iterations));
     p.set("setup.fire.max_avalanche", static_cast<std::uint64_t>(s.fire.max_avalanche));
   }
+  if (s.integrator == integrator_kind::event) {
+    p.set("setup.event.avalanche", s.event.avalanche == avalanche_rule::all_overloaded ? "all_overloaded" : "most_overloaded");
+    p.set("setup.event.broken", s.event.broken == broken_bond_rule::contact ? "contact" : "removed");
+    p.set("setup.event.alpha_kr", s.event.alpha_kr);
+    p.set("setup.event.alpha_ktw", s.event.alpha_ktw);
+    p.set("setup.event.update", s.event.update == factor_update::refactorize ? "refactorize" : "low_rank");
+    p.set("setup.event.refactor_every", static_cast<std::uint64_t>(s.event.refactor_every));
+    p.set("setup.event.pivot_tolerance", s.event.pivot_tolerance);
+    p.set("setup.event.stiffness_tolerance", s.event.stiffness_tolerance);
+    p.set("setup.event.max_free_travel", s.event.max_free_travel);
+  }
   const test_options<T>& t = s.test;
   p.set("setup.velocity", t.velocity);
   p.set("setup.dt", t.dt);

@@ -121,7 +121,7 @@ std::string format_timing_row(const campaign_row<T>& r) {
 namespace detail {
 inline std::optional<stop_reason> parse_stop_reason(std::string_view s) {
   for (stop_reason r : {stop_reason::load_path_lost, stop_reason::displacement_cap, stop_reason::step_limit,
-                        stop_reason::observer})
+                        stop_reason::observer, stop_reason::mechanism})
     if (s == to_string(r)) return r;
   return std::nullopt;
 }

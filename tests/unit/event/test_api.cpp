@@ -3,6 +3,7 @@
 #include "../engine/engine_fixtures.hpp"
 #include "event_fixtures.hpp"
 
+#include <crush/fixture/configured_test.hpp>
 #include <crush/fixture/observers.hpp>
 #include <crush/solve/event_driven.hpp>
 #include <crush/strength/distributions.hpp>
@@ -140,6 +141,35 @@ TEST_CASE("deterministic; low-rank updates give the refactorisation's results", 
   CHECK(a.test.peak_force == Approx(c.test.peak_force).epsilon(1e-6));
   CHECK(a.test.reason == c.test.reason);
   CHECK(a.test.peak_force > 0);
+}
+
+TEST_CASE("configured_test runs the event solver as the direct class does", "[event][api]") {
+  // integrator_kind::event in a runtime setup (the CLI's and campaigns' path) must build the same
+  // solver: the same result bit for bit, the setup's `moments` deciding over event.moments, and
+  // no time step.
+  const auto g = test::small_grain<double>();
+  const auto st = paper_like(g, 5);
+  test_setup<double> s;
+  s.integrator = integrator_kind::event;
+  s.moments = true;
+  s.event.moments = false;  // ignored: s.moments decides
+  s.event.avalanche = avalanche_rule::all_overloaded;
+  const configured_test<double> c(g, s);
+  event_options<double> ev;
+  ev.moments = true;
+  ev.avalanche = avalanche_rule::all_overloaded;
+  const event_driven_test<double, selectable_criterion> d(g, s.spheres, s.platen_young, s.test,
+                                                          selectable_criterion{s.failure}, ev);
+  const auto a = c.run(st);
+  const auto b = d.run(st);
+  CHECK(a.peak_force == b.peak_force);
+  CHECK(a.bonds_broken == b.bonds_broken);
+  CHECK(a.steps == b.steps);
+  CHECK(a.reason == b.reason);
+  CHECK(a.peak_force > 0);
+  CHECK(c.time_step() == 0.0);
+  CHECK(c.stability_limit() == 0.0);
+  CHECK(std::string(to_string(integrator_kind::event)) == "event");
 }
 
 TEST_CASE("avalanche rules and failure criteria", "[event][api]") {
