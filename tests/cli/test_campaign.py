@@ -154,7 +154,7 @@ class TestCampaign(CrushTestCase):
         self.assertUsageError(["campaign", *GRAIN, "--tests", "2", "--out", out, "--resume", "--seed", "2"],
                               "--seed")
         self.assertUsageError(["campaign", *GRAIN, "--tests", "2", "--out", out, "--resume", "--solver", "verlet"],
-                              "--solver", "leapfrog", "verlet")
+                              "--solver", "event", "verlet")
         self.assertUsageError(["campaign", *GRAIN, "--tests", "2", "--out", out], "already holds a campaign",
                               "--resume")
         self.assertEqual(read(os.path.join(out, "results.csv")), before)  # nothing was touched
