@@ -23,9 +23,9 @@ bash scripts/install-deps.sh fuzz
 CRUSH_FUZZ_NO_DEPS=1 bash scripts/fuzz.sh "${CRUSH_FUZZ_RUNS:-20000}"
 
 step "ThreadSanitizer build and the tests labelled 'threads'"
-# The label is carried by the campaign tests (tests/unit/campaign/link.cmake: test_campaign's
-# tests and 'cli: test_campaign'), so only their executables are built, not the whole tree.
+# The label is carried by the campaign's unit tests (tests/unit/campaign/link.cmake), so only
+# their executable is built, not the whole tree.
 cmake --preset tsan >/dev/null
-cmake --build --preset tsan --target test_campaign crush_cli
+cmake --build --preset tsan --target test_campaign
 ctest --preset tsan
 step "all tests passed"

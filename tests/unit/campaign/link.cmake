@@ -1,6 +1,7 @@
 # tests/unit/campaign: the campaign tests run worker threads. Every one of them goes through the
-# thread pool, so all are labelled 'threads' (the tsan preset runs that label), and so is the
-# command-line test of `crush campaign`.
+# thread pool, so all are labelled 'threads' (the tsan preset runs that label). The command-line
+# test of `crush campaign` is not: building the whole crush program under ThreadSanitizer would
+# cost CI about as much as the rest of the suite, and the CLI adds no threading of its own.
 find_package(Threads REQUIRED)
 target_link_libraries(${_exe} PRIVATE Threads::Threads)
 
@@ -14,8 +15,5 @@ endforeach()
 ]=])
 function(_crush_campaign_add_labels)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_crush_campaign_labels})
-  if(TEST "cli: test_campaign")
-    set_tests_properties("cli: test_campaign" PROPERTIES LABELS "cli;threads")
-  endif()
 endfunction()
 cmake_language(DEFER CALL _crush_campaign_add_labels)
