@@ -76,3 +76,7 @@ if(CRUSH_BUILD_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 elseif(CRUSH_BUILD_FUZZ)
   message(WARNING "CRUSH_BUILD_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: fuzz/ is skipped")
 endif()
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND AND PROJECT_IS_TOP_LEVEL)
+  add_subdirectory(docs)  # the `docs` target: API reference (Doxygen), not part of the default build
+endif()

@@ -1,6 +1,7 @@
 // Throughput of a Monte Carlo campaign on 1 and 2 threads: the same 16 tests of the paper's
 // particle (500 sub-spheres of radius 0.03 mm in 0.6 mm, bonds N(500 kPa, 700 kPa) rectified,
-// at 10 mm/s so that a test takes about 0.1 s), run in memory by crush::run_campaign.
+// solved by the campaigns' default engine, the event-driven solver with bond moments, about 1.5 s
+// of CPU per test), run in memory by crush::run_campaign.
 // BM_campaign_scaling runs the campaign on 1 thread and then on 2 in each iteration and reports
 // the ratio of the two wall times (`speedup`, the goal is >= 1.8 on 2 free cores); run it with
 // --benchmark_repetitions=5 for the median. BM_campaign/threads reports tests per second.
@@ -29,7 +30,8 @@ const particle_design<double>& paper_design() {
 
 test_setup<double> setup() {
   test_setup<double> s;
-  s.test.velocity = 1e-2;  // m/s: about 1000 steps per test on this particle
+  s.integrator = integrator_kind::event;  // as `crush campaign` (docs/campaign.md)
+  s.moments = true;
   return s;
 }
 

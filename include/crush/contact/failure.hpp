@@ -31,7 +31,7 @@ struct bond_demand {
   T shear_capacity;    // >= 0 (YADE: max(0, a_s + Fn tan(phi)))
 };
 
-/// A failure criterion: `crit(demand)` gives failure_mode::intact, ::tension or ::shear.
+/// A failure criterion: `crit(demand)` gives failure_mode::intact, failure_mode::tension or failure_mode::shear.
 template <class C, class T = double>
 concept FailureCriterion = std::floating_point<T> && requires(const C& c, const bond_demand<T>& d) {
   { c(d) } -> std::same_as<failure_mode>;
