@@ -93,8 +93,8 @@ struct engine_options {
     app->add_option("--precision", precision, "Scalar type of the simulation")
         ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
     app->add_flag("--moments,!--no-moments", moments,
-                  "Bending and twisting springs in the bonds (YADE momentRotationLaw); --no-moments: none")
-        ->capture_default_str();
+                  std::string("Bending and twisting springs in the bonds (YADE momentRotationLaw); default: ") +
+                      (moments ? "on (--no-moments: none)" : "off"));
     app->add_flag("--seat", seat, "Rotate the grain first to a stable seat (a local minimum of its height)");
   }
 

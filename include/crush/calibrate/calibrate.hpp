@@ -1,0 +1,537 @@
+// crush/calibrate/calibrate.hpp: the inverse problem (m, sigma_0) -> (Av, SD) of the paper's
+// section 5 (DESIGN.md section 7): SD/Av from the target m by a bracketing root finder on a curve
+// made smooth by common random numbers, Av from the sigma_0 ratio with the scaling checked
+// numerically, and a verification campaign on fresh seeds. The forward model is any callable
+// (a DEM campaign: calibrate/campaign_model.hpp; a synthetic law in the tests).
+#pragma once
+
+#include <crush/core/error.hpp>
+#include <crush/stats/bounds.hpp>
+#include <crush/stats/mle.hpp>
+#include <crush/stats/weibull_fit.hpp>
+
+#include <boost/math/tools/toms748_solve.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace crush {
+
+/// What a forward model returns for one evaluation: the strengths of `tests` tests (sigma = F/d^2,
+/// Pa; zeros, tests that carried no force, are left out of the fit), and where they came from.
+template <std::floating_point T>
+struct forward_sample {
+  std::vector<T> strengths;
+  bool reused = false;      // read back from an earlier run (a resumed campaign), not computed now
+  std::string location;     // e.g. the campaign directory; empty for an in-memory model
+  double wall_seconds = 0;  // of this call
+  std::size_t capped = 0;   // tests that ended at a displacement cap or step limit, not by breaking
+};
+
+/// A forward model: (Av, SD, master seed, tests) -> the strengths of `tests` tests whose bond
+/// strengths are rectified N(Av, SD). It must use common random numbers: the same master seed
+/// gives the same standard normal draws z at every (Av, SD), bond strength Av max(0, 1 + (SD/Av) z)
+/// (crush's rectified_normal sampled by the inverse CDF from a campaign's seed streams does).
+/// It may return a std::vector<T> or a forward_sample<T>.
+template <class F, class T>
+concept ForwardModel = std::floating_point<T> && requires(F& f, T mean, T sd, std::uint64_t seed, std::size_t n) {
+  requires std::convertible_to<std::invoke_result_t<F&, T, T, std::uint64_t, std::size_t>, std::vector<T>> ||
+               std::convertible_to<std::invoke_result_t<F&, T, T, std::uint64_t, std::size_t>, forward_sample<T>>;
+};
+
+/// The target Weibull law (the experiments' m and sigma_0).
+template <std::floating_point T>
+struct calibration_target {
+  T m = T(0);       // Weibull modulus
+  T sigma0 = T(0);  // characteristic strength (Pa)
+
+  void validate() const {
+    require_positive("calibration: target m", m);
+    require_positive("calibration: target sigma_0", sigma0, "Pa");
+  }
+};
+
+/// How the calibration searches. Tolerances of 0 are derived from the sampling error of an
+/// evaluation of `tests` strengths (a quarter of the standard error, see calibration_tolerances).
+struct calibration_options {
+  double ratio_min = 0.1;          // the searched range of r = SD/Av
+  double ratio_max = 3.0;
+  std::size_t scan_points = 4;     // r values log-spaced over the range, evaluated first (>= 2: the ends)
+  double initial_mean = 500e3;     // Av of the search of r (Pa): the paper's tentative Av
+  std::size_t tests = 300;         // tests per evaluation
+  std::uint64_t seed = 1;          // master seed of every search evaluation (common random numbers)
+  std::optional<std::uint64_t> verify_seed;  // master seed of the verification (default: seed + 1)
+  std::size_t verify_tests = 0;    // tests of the verification (0: `tests`)
+  bool verify = true;              // run the verification campaign
+  double m_tolerance = 0;          // |m(r)/m* - 1| accepted in the search of r (0: derived)
+  double sigma0_tolerance = 0;     // |sigma_0(Av)/sigma_0* - 1| accepted in the scaling check (0: derived)
+  double ratio_tolerance = 0;      // the search stops when the bracket of ln r is this narrow (0: the m tolerance)
+  std::size_t max_evaluations = 25;  // in all (the verification not counted)
+  std::size_t max_scale_iterations = 6;  // evaluations of the Av iteration per pass
+  std::size_t max_passes = 3;      // r search + Av iteration, repeated while m drifts at the new Av
+  double confidence = 0.90;        // of the reported bounds (pivotal tables: 0.8, 0.9, 0.95, 0.98)
+
+  void validate() const {
+    require_positive("calibration: minimum SD/Av", ratio_min);
+    require_positive("calibration: maximum SD/Av", ratio_max);
+    if (!(ratio_max > ratio_min))
+      throw invalid_argument(detail::cat("calibration: the SD/Av range must have max > min, got [", ratio_min, ", ",
+                                         ratio_max, "]"));
+    if (scan_points < 2)
+      throw invalid_argument(detail::cat("calibration: scan points must be >= 2 (the ends of the range), got ",
+                                         scan_points));
+    require_positive("calibration: initial Av", initial_mean, "Pa");
+    if (tests < 5) throw invalid_argument(detail::cat("calibration: tests per evaluation must be >= 5, got ", tests));
+    if (verify && verify_tests != 0 && verify_tests < 5)
+      throw invalid_argument(detail::cat("calibration: verification tests must be >= 5, got ", verify_tests));
+    require_non_negative("calibration: m tolerance", m_tolerance);
+    require_non_negative("calibration: sigma_0 tolerance", sigma0_tolerance);
+    require_non_negative("calibration: SD/Av tolerance", ratio_tolerance);
+    if (max_evaluations < scan_points + 1)
+      throw invalid_argument(detail::cat("calibration: max evaluations must exceed the scan points (", scan_points,
+                                         "), got ", max_evaluations));
+    if (max_scale_iterations < 1) throw invalid_argument("calibration: max scale iterations must be >= 1, got 0");
+    if (max_passes < 1) throw invalid_argument("calibration: max passes must be >= 1, got 0");
+    bool level = false;
+    for (double l : stats::supported_levels) level = level || std::abs(l - confidence) < 1e-9;
+    if (!level)
+      throw invalid_argument(detail::cat("calibration: confidence must be 0.8, 0.9, 0.95 or 0.98, got ", confidence));
+  }
+  std::uint64_t verification_seed() const noexcept { return verify_seed ? *verify_seed : seed + 1; }
+  std::size_t verification_tests() const noexcept { return verify_tests ? verify_tests : tests; }
+};
+
+/// Asymptotic standard errors of a maximum-likelihood Weibull fit of n strengths (Thoman, Bain &
+/// Antle 1969): n Var(m_hat/m) -> 6/pi^2 = 0.608, n m^2 Var(ln sigma0_hat) -> 1.109.
+inline double relative_se_m(std::size_t n) { return std::sqrt(6.0) / std::numbers::pi / std::sqrt(double(n)); }
+inline double relative_se_sigma0(double m, std::size_t n) { return std::sqrt(1.109) / (m * std::sqrt(double(n))); }
+
+/// The tolerances used: the options' or, where 0, a quarter of the standard error of the estimate
+/// at `tests` strengths: finer than the sampling noise of the evaluation (common random numbers
+/// make the curve smooth enough to resolve it), coarse enough not to chase the jumps of the curve.
+/// The bracket of ln r is resolved to the m tolerance: ln m falls with ln r at a slope of order
+/// 1, so a finer r changes m by less than the tolerance (and by far less than its sampling error);
+/// narrower brackets only find the jumps of the curve.
+struct calibration_tolerances {
+  double m = 0;       // relative
+  double sigma0 = 0;  // relative
+  double ratio = 0;   // of ln r
+};
+inline calibration_tolerances tolerances_for(const calibration_options& o, double target_m) {
+  calibration_tolerances t;
+  t.m = o.m_tolerance > 0 ? o.m_tolerance : 0.25 * relative_se_m(o.tests);
+  t.sigma0 = o.sigma0_tolerance > 0 ? o.sigma0_tolerance : 0.25 * relative_se_sigma0(target_m, o.tests);
+  t.ratio = o.ratio_tolerance > 0 ? o.ratio_tolerance : t.m;
+  return t;
+}
+
+/// The phase an evaluation belongs to.
+enum class calibration_phase { scan, search, scale, verify };
+inline constexpr std::string_view name(calibration_phase p) noexcept {
+  return p == calibration_phase::scan     ? "scan"
+       : p == calibration_phase::search   ? "search"
+       : p == calibration_phase::scale    ? "scale"
+                                          : "verify";
+}
+
+/// One run of the forward model and its Weibull fit.
+template <std::floating_point T>
+struct calibration_evaluation {
+  std::size_t number = 0;  // 1, 2, ... in the order they were asked for
+  calibration_phase phase = calibration_phase::scan;
+  std::size_t pass = 1;
+  T mean = T(0), sd = T(0);  // Pa
+  T ratio = T(0);            // SD/Av
+  std::uint64_t seed = 0;
+  std::size_t tests = 0;
+  std::size_t n_fitted = 0;  // strengths > 0
+  std::size_t n_zero = 0;    // tests that carried no force
+  std::size_t capped = 0;    // tests the model says ended at a cap, not by breaking (their sigma is a lower bound)
+  stats::weibull_fit<T> fit;
+  stats::weibull_bounds<T> bounds;
+  bool reused = false;       // the model read it back (a resumed campaign)
+  bool cached = false;       // asked for before in this calibration (no model call)
+  std::string location;
+  double wall_seconds = 0;
+};
+
+enum class calibration_status {
+  converged,      // r and Av found within the tolerances
+  not_converged,  // the evaluation budget ran out or the curve jumps over the target: best point kept
+  unreachable,    // no r in the searched range gives the target m
+};
+inline constexpr std::string_view name(calibration_status s) noexcept {
+  return s == calibration_status::converged ? "converged"
+       : s == calibration_status::not_converged ? "not_converged"
+                                                : "unreachable";
+}
+
+/// The result of calibrate().
+template <std::floating_point T>
+struct calibration_result {
+  calibration_status status = calibration_status::not_converged;
+  std::string message;
+  calibration_target<T> target;
+  calibration_tolerances tolerance;
+  T mean = std::numeric_limits<T>::quiet_NaN();   // Av (Pa)
+  T sd = std::numeric_limits<T>::quiet_NaN();     // SD (Pa)
+  T ratio = std::numeric_limits<T>::quiet_NaN();  // SD/Av
+  // The search seeds' fit at (Av, SD): the last evaluation of the Av iteration.
+  T search_m = std::numeric_limits<T>::quiet_NaN();
+  T search_sigma0 = std::numeric_limits<T>::quiet_NaN();
+  // The achievable range of m over the evaluated r (the scan and the search), on the search seeds.
+  T achievable_m_low = std::numeric_limits<T>::quiet_NaN();
+  T achievable_m_high = std::numeric_limits<T>::quiet_NaN();
+  T ratio_min = T(0), ratio_max = T(0);
+  bool monotone = true;  // m falls with r at every evaluated r
+  std::vector<std::pair<T, T>> crossings;  // r brackets in which m(r) crosses the target (first pass)
+  // The scaling check: sigma_0 proportional to Av at fixed r?
+  bool scaling_holds = false;       // the first rescaled Av gave sigma_0* within the tolerance
+  T scale_exponent = std::numeric_limits<T>::quiet_NaN();  // d ln sigma_0 / d ln Av measured (1: proportional)
+  T first_scale_error = std::numeric_limits<T>::quiet_NaN();  // sigma_0(Av_1)/sigma_0* - 1 at the first rescaled Av
+  std::size_t scale_iterations = 0; // evaluations of the Av iteration (last pass)
+  std::size_t passes = 0;
+  // The verification campaign on fresh seeds.
+  std::optional<calibration_evaluation<T>> verification;
+  bool m_in_bounds = false, sigma0_in_bounds = false;  // the target within the verification's bounds
+  std::vector<calibration_evaluation<T>> evaluations;  // every evaluation, in order (the verification last)
+  std::size_t model_calls = 0;  // evaluations that called the model (not cached)
+  double wall_seconds = 0;
+};
+
+namespace detail {
+
+struct calibration_stop {};  // thrown through toms748 when a point meets the tolerance or the budget ends
+
+inline double log_ratio(double a, double b) { return std::log(a / b); }
+
+}  // namespace detail
+
+/// Calibrates (Av, SD) of rectified normal bond strengths so that `model`'s strengths follow the
+/// target Weibull law. `observer(evaluation)` (optional) sees every evaluation as it is made.
+///  1. Search of r = SD/Av at Av = initial_mean with the master seed `seed` at every r (common
+///     random numbers: m_hat(r) is a smooth, nearly monotone curve, not a noisy one): a log-spaced
+///     scan of the range, then TOMS 748 (Alefeld, Potra & Shi 1995) on f(ln r) = ln m_hat(r) - ln m*
+///     in the scan's bracket, stopped at the first point with |m_hat/m* - 1| <= tolerance.
+///  2. Av: sigma_0 is proportional to Av at fixed r for a rate-independent law (every bond strength,
+///     hence every peak force, scales with Av), so Av_1 = Av sigma_0*/sigma_0_hat. Checked: one
+///     evaluation at Av_1 (same seeds); if sigma_0_hat(Av_1) misses sigma_0* by more than the
+///     tolerance, secant steps on ln sigma_0(ln Av) until it does.
+///  3. If m_hat at the final Av (same seeds) misses m* by more than the tolerance, the search of r
+///     is repeated at that Av (at most max_passes passes).
+///  4. Verification: one campaign at (Av, SD) with a fresh master seed; its m, sigma_0 and bounds.
+/// A target outside the m range of the searched r is reported as unreachable (status, message,
+/// achievable range), never clamped.
+template <std::floating_point T, class Model, class Observer>
+  requires ForwardModel<Model, T>
+calibration_result<T> calibrate(const calibration_target<T>& target, const calibration_options& opt, Model&& model,
+                                Observer&& observer) {
+  target.validate();
+  opt.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  calibration_result<T> res;
+  res.target = target;
+  res.tolerance = tolerances_for(opt, static_cast<double>(target.m));
+  res.ratio_min = static_cast<T>(opt.ratio_min);
+  res.ratio_max = static_cast<T>(opt.ratio_max);
+  const double tol_m = res.tolerance.m, tol_s = res.tolerance.sigma0;
+  const double m_star = static_cast<double>(target.m), s_star = static_cast<double>(target.sigma0);
+
+  std::map<std::tuple<T, T, std::uint64_t, std::size_t>, calibration_evaluation<T>> cache;
+  std::size_t counted = 0;  // evaluations against the budget (search and Av iteration)
+
+  // One evaluation: the model's strengths and their fit (cached by (Av, SD, seed, tests)).
+  auto evaluate = [&](T mean, T sd, std::uint64_t seed, std::size_t tests, calibration_phase phase,
+                      std::size_t pass) -> calibration_evaluation<T> {
+    const auto key = std::make_tuple(mean, sd, seed, tests);
+    calibration_evaluation<T> e;
+    if (auto it = cache.find(key); it != cache.end()) {
+      e = it->second;
+      e.cached = true;
+      e.wall_seconds = 0;
+    } else {
+      const auto c0 = std::chrono::steady_clock::now();
+      forward_sample<T> s;
+      if constexpr (std::convertible_to<std::invoke_result_t<Model&, T, T, std::uint64_t, std::size_t>,
+                                        forward_sample<T>>)
+        s = model(mean, sd, seed, tests);
+      else
+        s.strengths = model(mean, sd, seed, tests);
+      ++res.model_calls;
+      e.mean = mean;
+      e.sd = sd;
+      e.ratio = sd / mean;
+      e.seed = seed;
+      e.tests = tests;
+      std::vector<T> x;
+      for (T v : s.strengths) {
+        if (!std::isfinite(v) || v < T(0))
+          throw numerical_error(detail::cat("calibration: the model returned the strength ", v, " at Av ", mean,
+                                            " Pa, SD ", sd, " Pa"));
+        if (v > T(0)) x.push_back(v);
+        else ++e.n_zero;
+      }
+      e.n_fitted = x.size();
+      try {
+        e.fit = stats::fit_weibull_mle(std::span<const T>(x));
+        e.bounds = stats::confidence_bounds(e.fit, static_cast<T>(opt.confidence));
+      } catch (const invalid_argument& err) {
+        throw numerical_error(detail::cat("calibration: no Weibull fit of the ", x.size(), " strengths at Av ", mean,
+                                          " Pa, SD ", sd, " Pa (seed ", seed, "): ", err.what()));
+      }
+      e.reused = s.reused;
+      e.capped = s.capped;
+      e.location = s.location;
+      e.wall_seconds = s.wall_seconds > 0 ? s.wall_seconds
+                                          : std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+      cache.emplace(key, e);
+    }
+    e.phase = phase;
+    e.pass = pass;
+    e.number = res.evaluations.size() + 1;
+    res.evaluations.push_back(e);
+    if constexpr (std::is_invocable_v<Observer&, const calibration_evaluation<T>&>) observer(res.evaluations.back());
+    return e;
+  };
+  auto m_error = [&](const calibration_evaluation<T>& e) {
+    return detail::log_ratio(static_cast<double>(e.fit.m), m_star);
+  };
+  auto finish = [&] {
+    res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  };
+
+  T mean = static_cast<T>(opt.initial_mean);
+  T ratio = std::numeric_limits<T>::quiet_NaN();
+  bool searched_ok = false;
+  bool budget_out = false;
+  std::string search_note;
+  for (std::size_t pass = 1; pass <= opt.max_passes; ++pass) {
+    res.passes = pass;
+    // ---- 1. the scan ----
+    std::vector<std::pair<double, calibration_evaluation<T>>> pts;  // (ln r, evaluation)
+    const double la = std::log(opt.ratio_min), lb = std::log(opt.ratio_max);
+    for (std::size_t i = 0; i < opt.scan_points; ++i) {
+      const double lr = i + 1 == opt.scan_points ? lb : la + (lb - la) * double(i) / double(opt.scan_points - 1);
+      const T r = i + 1 == opt.scan_points ? static_cast<T>(opt.ratio_max)
+                : i == 0                   ? static_cast<T>(opt.ratio_min)
+                                           : static_cast<T>(std::exp(lr));
+      pts.emplace_back(std::log(static_cast<double>(r)), evaluate(mean, mean * r, opt.seed, opt.tests,
+                                                                  calibration_phase::scan, pass));
+      ++counted;
+    }
+    auto achievable = [&] {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto& e : res.evaluations)
+        if (e.phase == calibration_phase::scan || e.phase == calibration_phase::search)
+          if (e.pass == pass) {
+            lo = std::min(lo, static_cast<double>(e.fit.m));
+            hi = std::max(hi, static_cast<double>(e.fit.m));
+          }
+      res.achievable_m_low = static_cast<T>(lo);
+      res.achievable_m_high = static_cast<T>(hi);
+    };
+    std::vector<std::pair<double, double>> brackets;  // in ln r
+    bool monotone = true;
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      const double fa = m_error(pts[i].second), fb = m_error(pts[i + 1].second);
+      if (!(pts[i + 1].second.fit.m < pts[i].second.fit.m)) monotone = false;
+      if ((fa >= 0) != (fb >= 0)) brackets.emplace_back(pts[i].first, pts[i + 1].first);
+    }
+    if (pass == 1) {
+      res.monotone = monotone;
+      for (const auto& [a, b] : brackets)
+        res.crossings.emplace_back(static_cast<T>(std::exp(a)), static_cast<T>(std::exp(b)));
+    }
+    achievable();
+    if (brackets.empty()) {
+      res.status = calibration_status::unreachable;
+      res.message = detail::cat("target m = ", m_star, " is unreachable: SD/Av in [", opt.ratio_min, ", ",
+                                opt.ratio_max, "] gives m in [", static_cast<double>(res.achievable_m_low), ", ",
+                                static_cast<double>(res.achievable_m_high), "] (at Av ", static_cast<double>(mean),
+                                " Pa, ", opt.tests, " tests, seed ", opt.seed, ")",
+                                monotone ? "" : "; m(SD/Av) is not monotone over the scan");
+      return finish();
+    }
+    // The scan point nearest the target already within the tolerance?
+    const calibration_evaluation<T>* best = nullptr;
+    for (const auto& p : pts)
+      if (!best || std::abs(m_error(p.second)) < std::abs(m_error(*best))) best = &p.second;
+    calibration_evaluation<T> chosen = *best;
+    if (std::abs(m_error(chosen)) > tol_m) {
+      // ---- the search: TOMS 748 in the first bracket (smallest r) ----
+      const auto [a0, b0] = brackets.front();
+      double fa0 = 0, fb0 = 0;
+      for (const auto& p : pts) {
+        if (p.first == a0) fa0 = m_error(p.second);
+        if (p.first == b0) fb0 = m_error(p.second);
+      }
+      std::vector<calibration_evaluation<T>> found;
+      auto f = [&](double lr) {
+        if (counted >= opt.max_evaluations) {
+          budget_out = true;
+          throw detail::calibration_stop{};
+        }
+        const T r = static_cast<T>(std::exp(lr));
+        const calibration_evaluation<T> e = evaluate(mean, mean * r, opt.seed, opt.tests, calibration_phase::search, pass);
+        ++counted;
+        found.push_back(e);
+        const double v = m_error(e);
+        if (std::abs(v) <= tol_m) throw detail::calibration_stop{};
+        return v;
+      };
+      auto tol = [&](double a, double b) { return std::abs(b - a) <= res.tolerance.ratio; };
+      std::uintmax_t iters = opt.max_evaluations;
+      double lo = a0, hi = b0;
+      try {
+        const auto br = boost::math::tools::toms748_solve(f, a0, b0, fa0, fb0, tol, iters);
+        lo = br.first;
+        hi = br.second;
+      } catch (const detail::calibration_stop&) {
+      }
+      for (const auto& e : found)
+        if (std::abs(m_error(e)) < std::abs(m_error(chosen))) chosen = e;
+      if (std::abs(m_error(chosen)) > tol_m && !budget_out) {
+        // A jump: the better of the two ends of the final bracket (not a distant point as close in m).
+        const calibration_evaluation<T>* ends[2] = {nullptr, nullptr};
+        auto consider = [&](const calibration_evaluation<T>& e) {
+          const double x = std::log(static_cast<double>(e.ratio));
+          for (int k = 0; k < 2; ++k)
+            if (std::abs(x - (k == 0 ? lo : hi)) <= 1e-5) ends[k] = &e;  // float ratios: ~1e-7
+        };
+        for (const auto& p : pts) consider(p.second);
+        for (const auto& e : found) consider(e);
+        if (ends[0] && ends[1]) chosen = std::abs(m_error(*ends[0])) <= std::abs(m_error(*ends[1])) ? *ends[0] : *ends[1];
+        else if (ends[0] || ends[1]) chosen = ends[0] ? *ends[0] : *ends[1];
+      }
+      achievable();
+      if (std::abs(m_error(chosen)) > tol_m) {
+        search_note = budget_out ? detail::cat("the evaluation budget (", opt.max_evaluations,
+                                               ") ran out before m was within the tolerance")
+                                 : detail::cat("m(SD/Av) jumps over the target between SD/Av = ", std::exp(lo), " and ",
+                                               std::exp(hi), " (no r there gives m within the tolerance)");
+      }
+    }
+    ratio = chosen.ratio;
+    searched_ok = std::abs(m_error(chosen)) <= tol_m;
+
+    // ---- 2. Av from the sigma_0 ratio, checked ----
+    std::vector<std::pair<double, double>> av_pts;  // (ln Av, ln sigma_0)
+    av_pts.emplace_back(std::log(static_cast<double>(mean)), std::log(static_cast<double>(chosen.fit.sigma0)));
+    T av = static_cast<T>(static_cast<double>(mean) * s_star / static_cast<double>(chosen.fit.sigma0));
+    calibration_evaluation<T> at = chosen;
+    res.scale_iterations = 0;
+    bool scale_ok = false, saturated = false;
+    double slope = 1;
+    constexpr double min_scale_slope = 0.1, max_scale_step = 10;
+    for (std::size_t k = 0; k < opt.max_scale_iterations; ++k) {
+      at = evaluate(av, av * ratio, opt.seed, opt.tests, calibration_phase::scale, pass);
+      ++res.scale_iterations;
+      av_pts.emplace_back(std::log(static_cast<double>(av)), std::log(static_cast<double>(at.fit.sigma0)));
+      const auto& p1 = av_pts[av_pts.size() - 2];
+      const auto& p2 = av_pts.back();
+      if (p2.first != p1.first) slope = (p2.second - p1.second) / (p2.first - p1.first);
+      const double err = static_cast<double>(at.fit.sigma0) / s_star - 1;
+      if (k == 0) {
+        res.first_scale_error = static_cast<T>(err);
+        if (pass == 1) res.scaling_holds = std::abs(err) <= tol_s;
+      }
+      res.scale_exponent = static_cast<T>(slope);
+      if (std::abs(err) <= tol_s) {
+        scale_ok = true;
+        break;
+      }
+      // Secant on ln sigma_0(ln Av). A slope below min_scale_slope means sigma_0 hardly responds
+      // to Av (e.g. tests that stop at the displacement cap before they break): the target
+      // sigma_0 cannot be reached by Av at this r, and is reported so instead of being chased.
+      if (!(std::isfinite(slope) && slope >= min_scale_slope)) {
+        saturated = true;
+        break;
+      }
+      // One step changes Av by at most a factor max_scale_step (the secant is a local model).
+      const double step = std::clamp((std::log(s_star) - p2.second) / slope, -std::log(max_scale_step),
+                                     std::log(max_scale_step));
+      av = static_cast<T>(std::exp(p2.first + step));
+    }
+    mean = at.mean;  // the last evaluated Av (not a step the iteration had no budget left to try)
+    res.mean = at.mean;
+    res.ratio = ratio;
+    res.sd = at.sd;
+    res.search_m = at.fit.m;
+    res.search_sigma0 = at.fit.sigma0;
+    const bool m_holds = std::abs(m_error(at)) <= tol_m;
+    if (saturated) {
+      const auto& first = av_pts.front();
+      const auto& last = av_pts.back();
+      std::size_t capped = 0, tests = 0;
+      for (const auto& e : res.evaluations)
+        if (e.phase == calibration_phase::scale && e.pass == pass) {
+          capped += e.capped;
+          tests += e.tests;
+        }
+      res.status = calibration_status::unreachable;
+      res.message = detail::cat(
+          "target sigma_0 = ", s_star, " Pa is unreachable: at SD/Av = ", static_cast<double>(ratio),
+          " sigma_0 does not grow with Av (", std::exp(first.second), " Pa at Av ", std::exp(first.first), " Pa, ",
+          std::exp(last.second), " Pa at Av ", std::exp(last.first), " Pa: d ln sigma_0 / d ln Av = ", slope, ")",
+          capped > 0 ? detail::cat("; ", capped, " of the ", tests,
+                                   " tests at the larger Av ended at the displacement cap or step limit")
+                     : std::string());
+      res.mean = res.sd = std::numeric_limits<T>::quiet_NaN();
+      return finish();
+    }
+    if (!scale_ok) {
+      res.status = calibration_status::not_converged;
+      res.message = detail::cat("sigma_0 did not reach ", s_star, " Pa within the tolerance ", tol_s, " in ",
+                                opt.max_scale_iterations, " evaluations of Av (last: ",
+                                static_cast<double>(at.fit.sigma0), " Pa at Av ", static_cast<double>(at.mean), " Pa)");
+      break;
+    }
+    if (!searched_ok) {
+      res.status = calibration_status::not_converged;
+      res.message = search_note;
+      break;
+    }
+    if (m_holds) {
+      res.status = calibration_status::converged;
+      res.message = detail::cat("converged in ", pass, pass == 1 ? " pass" : " passes");
+      break;
+    }
+    res.status = calibration_status::not_converged;
+    res.message = detail::cat("m at the final Av is ", static_cast<double>(at.fit.m), ", not within ", tol_m,
+                              " of the target, after ", pass, " passes");
+    if (counted >= opt.max_evaluations) break;
+  }
+
+  // ---- 4. verification on fresh seeds ----
+  if (opt.verify && std::isfinite(static_cast<double>(res.mean))) {
+    const calibration_evaluation<T> v = evaluate(res.mean, res.sd, opt.verification_seed(), opt.verification_tests(),
+                                                 calibration_phase::verify, res.passes);
+    res.verification = v;
+    res.m_in_bounds = v.bounds.m_low <= target.m && target.m <= v.bounds.m_high;
+    res.sigma0_in_bounds = v.bounds.sigma0_low <= target.sigma0 && target.sigma0 <= v.bounds.sigma0_high;
+  }
+  return finish();
+}
+
+template <std::floating_point T, class Model>
+  requires ForwardModel<Model, T>
+calibration_result<T> calibrate(const calibration_target<T>& target, const calibration_options& opt, Model&& model) {
+  return calibrate(target, opt, std::forward<Model>(model), [](const calibration_evaluation<T>&) {});
+}
+
+}  // namespace crush

@@ -1,0 +1,271 @@
+// Calibration with synthetic forward models: strengths from a known Weibull law whose modulus is
+// a known function of r = SD/Av and whose scale is a known function of Av, drawn with common
+// random numbers (the same uniforms for the same seed at every (Av, SD), as a DEM campaign does).
+//
+// With u_i fixed by the seed, x_i = s(Av) E_i^(1/g(r)), E_i = -ln(1 - u_i) ~ Exp(1). The Weibull
+// MLE is equivariant: m_hat(x) = g(r) kappa and sigma0_hat(x) = s(Av) eta^(1/g(r)), where
+// (kappa, eta) is the fit of the E_i (true values 1, 1). So the calibration must find
+// g(r_hat) kappa = m* and s(Av_hat) eta^(1/g) = sigma_0*, and the distance of (r_hat, Av_hat)
+// from the true (r, Av) (those of the exact law) is the sampling error of (kappa, eta):
+// sd(ln kappa) = sqrt(6)/pi/sqrt(n), sd(ln eta) = sqrt(1.109/n) (Thoman, Bain & Antle 1969,
+// asymptotic; n = 300 here). The tolerances below are 4 of these standard deviations (a false
+// failure has probability < 1e-4 over seeds) plus the calibration's own stopping tolerance.
+#include <crush/calibrate/calibrate.hpp>
+#include <crush/core/random.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+using namespace crush;
+
+namespace {
+
+// g(r) = m1 r^-a (monotone), s(Av) = c Av_ref (Av/Av_ref)^p, optionally m also drifting with Av.
+template <class T>
+struct synthetic_law {
+  double m1 = 3.2;    // m at r = 1
+  double a = 0.8;
+  double c = 5.8;     // sigma_0 / Av at Av = Av_ref
+  double p = 1.0;     // sigma_0 proportional to Av when 1
+  double av_ref = 500e3;
+  double m_drift = 0; // m multiplied by (Av/Av_ref)^m_drift (a rate-dependent law)
+  int calls = 0;
+
+  double g(double r) const { return m1 * std::pow(r, -a); }
+  double scale(double av) const { return c * av_ref * std::pow(av / av_ref, p); }
+
+  std::vector<T> operator()(T mean, T sd, std::uint64_t seed, std::size_t n) {
+    ++calls;
+    const double r = static_cast<double>(sd) / static_cast<double>(mean);
+    const double m = g(r) * std::pow(static_cast<double>(mean) / av_ref, m_drift);
+    const double s = scale(static_cast<double>(mean));
+    random_engine e = make_stream(seed, 0);
+    std::vector<T> x(n);
+    for (auto& v : x) {
+      const double u = uniform01<double>(e);
+      v = static_cast<T>(s * std::pow(-std::log1p(-u), 1 / m));
+    }
+    return x;
+  }
+  // The exact (r, Av) of the target.
+  double true_ratio(double m_star) const { return std::pow(m1 / m_star, 1 / a); }
+  double true_mean(double s_star) const { return av_ref * std::pow(s_star / (c * av_ref), 1 / p); }
+};
+
+const double se_m300 = std::sqrt(6.0) / 3.14159265358979323846 / std::sqrt(300.0);  // 0.0450
+const double se_eta300 = std::sqrt(1.109 / 300.0);                                  // 0.0608
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("calibrate recovers (Av, SD) of a synthetic law", "[calibrate]", float, double) {
+  synthetic_law<TestType> law;
+  calibration_options o;  // 300 tests, r in [0.1, 3], 4 scan points
+  const calibration_target<TestType> target{TestType(3.2), TestType(2.9e6)};
+  std::vector<calibration_evaluation<TestType>> seen;
+  const auto r = calibrate(target, o, law, [&](const calibration_evaluation<TestType>& e) { seen.push_back(e); });
+
+  REQUIRE(r.status == calibration_status::converged);
+  CHECK(r.monotone);
+  CHECK(r.crossings.size() == 1);
+  CHECK(seen.size() == r.evaluations.size());
+  CHECK(r.model_calls == static_cast<std::size_t>(law.calls));
+  // The search seeds' fit meets the targets within the stopping tolerances (no sampling error:
+  // the same seeds as the search). Float: the fit itself is exact to ~1e-6 relative.
+  CHECK(std::abs(std::log(double(r.search_m) / 3.2)) <= r.tolerance.m);
+  CHECK(std::abs(double(r.search_sigma0) / 2.9e6 - 1) <= r.tolerance.sigma0 + 1e-5);
+  // The scaling holds for this law: one rescaled evaluation, slope 1.
+  CHECK(r.scaling_holds);
+  CHECK(r.scale_iterations == 1);
+  CHECK(double(r.scale_exponent) == Approx(1.0).margin(1e-4));
+  // (r, Av) vs the exact law, within the sampling error: ln(r_hat/r) = ln(kappa)/a (+ tolerance/a),
+  // ln(Av_hat/Av) = -ln(eta)/g (+ tolerance), with g >= m* exp(-4 se - tol).
+  const double r_true = law.true_ratio(3.2), av_true = law.true_mean(2.9e6);
+  CHECK(std::abs(std::log(double(r.ratio) / r_true)) <= (4 * se_m300 + r.tolerance.m) / law.a);
+  const double g_low = 3.2 * std::exp(-4 * se_m300 - r.tolerance.m);
+  CHECK(std::abs(std::log(double(r.mean) / av_true)) <= 4 * se_eta300 / g_low + r.tolerance.sigma0);
+  CHECK(double(r.sd) == Approx(double(r.mean) * double(r.ratio)).epsilon(1e-5));
+  // The verification: fresh seeds (seed + 1), so its m and sigma_0 carry their own sampling error
+  // plus the search's: |ln(m_v/m*)| <= 4 sqrt(2) se + tol.
+  REQUIRE(r.verification);
+  CHECK(r.verification->seed == o.seed + 1);
+  CHECK(r.verification->phase == calibration_phase::verify);
+  CHECK(r.evaluations.back().phase == calibration_phase::verify);
+  CHECK(std::abs(std::log(double(r.verification->fit.m) / 3.2)) <= 4 * std::sqrt(2.0) * se_m300 + r.tolerance.m);
+  CHECK(std::abs(std::log(double(r.verification->fit.sigma0) / 2.9e6)) <=
+        4 * std::sqrt(2.0) * se_eta300 / g_low + r.tolerance.sigma0);
+  CHECK(r.verification->bounds.m_low < r.verification->fit.m);
+  CHECK(r.verification->bounds.m_high > r.verification->fit.m);
+}
+
+TEST_CASE("calibrate: common random numbers make the search cheap and repeatable", "[calibrate]") {
+  synthetic_law<double> law;
+  calibration_options o;
+  const calibration_target<double> target{3.2, 2.9e6};
+  const auto a = calibrate(target, o, law);
+  const auto b = calibrate(target, o, law);
+  CHECK(a.mean == b.mean);
+  CHECK(a.sd == b.sd);
+  CHECK(a.evaluations.size() == b.evaluations.size());
+  // The scan (4) + a few TOMS 748 steps on a smooth curve + the scaling check + the verification.
+  CHECK(a.evaluations.size() <= 12);
+  for (std::size_t i = 0; i < a.evaluations.size(); ++i) CHECK(a.evaluations[i].number == i + 1);
+}
+
+TEST_CASE("calibrate: unreachable targets are reported with the achievable range", "[calibrate]") {
+  synthetic_law<double> law;
+  calibration_options o;
+  // g(0.1) = 3.2 * 0.1^-0.8 = 20.2, g(3) = 3.2 * 3^-0.8 = 1.33: the searched range gives m in
+  // about [1.33, 20.2] (times kappa, within 4 se of 1).
+  for (double m_star : {40.0, 0.8}) {
+    const auto r = calibrate(calibration_target<double>{m_star, 2.9e6}, o, law);
+    CHECK(r.status == calibration_status::unreachable);
+    CHECK_THAT(r.message, Catch::Contains("unreachable"));
+    CHECK(std::isnan(r.mean));
+    CHECK_FALSE(r.verification);
+    CHECK(r.achievable_m_low == Approx(law.g(3.0)).epsilon(4 * se_m300));
+    CHECK(r.achievable_m_high == Approx(law.g(0.1)).epsilon(4 * se_m300));
+    CHECK(r.evaluations.size() == o.scan_points);  // nothing is searched
+  }
+}
+
+TEST_CASE("calibrate: the scaling check detects sigma_0 not proportional to Av and iterates", "[calibrate]") {
+  synthetic_law<double> law;
+  law.p = 0.7;  // sigma_0 ~ Av^0.7: the proportional step misses sigma_0*
+  calibration_options o;
+  o.initial_mean = 200e3;  // the final Av is ~500 kPa: the proportional step misses by 2.5^-0.3 - 1 = -24 %
+  const calibration_target<double> target{3.2, 2.9e6};
+  const auto r = calibrate(target, o, law);
+  REQUIRE(r.status == calibration_status::converged);
+  CHECK_FALSE(r.scaling_holds);
+  CHECK(std::abs(double(r.first_scale_error)) > r.tolerance.sigma0);
+  CHECK(r.scale_iterations >= 2);
+  // Common random numbers: sigma0_hat = s(Av) eta^(1/g) exactly, so the measured slope is p.
+  CHECK(double(r.scale_exponent) == Approx(0.7).margin(1e-6));
+  CHECK(std::abs(double(r.search_sigma0) / 2.9e6 - 1) <= r.tolerance.sigma0);
+  // Av_hat vs the exact law: ln(Av_hat/Av) = -ln(eta)/(g p) (+ tolerance/p).
+  const double g_low = 3.2 * std::exp(-4 * se_m300 - r.tolerance.m);
+  CHECK(std::abs(std::log(double(r.mean) / law.true_mean(2.9e6))) <=
+        (4 * se_eta300 / g_low + r.tolerance.sigma0) / law.p);
+}
+
+TEST_CASE("calibrate: m drifting with Av is searched again at the new Av", "[calibrate]") {
+  synthetic_law<double> law;
+  law.m_drift = 0.1;  // m ~ Av^0.1 (a rate-dependent law)
+  calibration_options o;
+  o.initial_mean = 200e3;  // the final Av is ~500 kPa: there m is 2.5^0.1 = 1.096 times the searched one
+  const auto r = calibrate(calibration_target<double>{3.2, 2.9e6}, o, law);
+  REQUIRE(r.status == calibration_status::converged);
+  CHECK(r.passes >= 2);
+  CHECK(std::abs(std::log(double(r.search_m) / 3.2)) <= r.tolerance.m);
+  CHECK(std::abs(double(r.search_sigma0) / 2.9e6 - 1) <= r.tolerance.sigma0);
+}
+
+TEST_CASE("calibrate: a non-monotone curve is said so, and a crossing is found", "[calibrate]") {
+  // m(r) = 4 + 2 sin(3 ln r): crosses m* = 4.5 several times over [0.1, 3].
+  auto wavy = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
+    const double r = sd / mean, m = 4 + 2 * std::sin(3 * std::log(r));
+    random_engine e = make_stream(seed, 0);
+    std::vector<double> x(n);
+    for (auto& v : x) v = 5.8 * mean * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m);
+    return x;
+  };
+  calibration_options o;
+  o.scan_points = 9;
+  const auto r = calibrate(calibration_target<double>{4.5, 2.9e6}, o, wavy);
+  CHECK_FALSE(r.monotone);
+  CHECK(r.crossings.size() >= 2);
+  REQUIRE(r.status == calibration_status::converged);
+  CHECK(std::abs(std::log(double(r.search_m) / 4.5)) <= r.tolerance.m);
+  // The first crossing (smallest r) is the one searched.
+  CHECK(r.ratio >= r.crossings.front().first);
+  CHECK(r.ratio <= r.crossings.front().second);
+}
+
+TEST_CASE("calibrate: tolerances derive from the sampling error", "[calibrate]") {
+  calibration_options o;
+  o.tests = 300;
+  const auto t = tolerances_for(o, 3.2);
+  CHECK(t.m == Approx(0.25 * 0.7797 / std::sqrt(300.0)).epsilon(1e-3));
+  CHECK(t.sigma0 == Approx(0.25 * 1.0531 / (3.2 * std::sqrt(300.0))).epsilon(1e-3));
+  CHECK(t.ratio == t.m);  // ln r resolved to the m tolerance
+  o.m_tolerance = 0.02;
+  CHECK(tolerances_for(o, 3.2).m == 0.02);
+  o.ratio_tolerance = 1e-3;
+  CHECK(tolerances_for(o, 3.2).ratio == 1e-3);
+}
+
+TEST_CASE("calibrate: bad targets and options are refused naming the value", "[calibrate]") {
+  synthetic_law<double> law;
+  calibration_options o;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(calibrate(calibration_target<double>{0.0, 2.9e6}, o, law), Catch::Contains("target m") && Catch::Contains("0"));
+  CHECK_THROWS_WITH(calibrate(calibration_target<double>{-1.0, 2.9e6}, o, law), Catch::Contains("target m") && Catch::Contains("-1"));
+  CHECK_THROWS_WITH(calibrate(calibration_target<double>{nan, 2.9e6}, o, law), Catch::Contains("target m") && Catch::Contains("nan"));
+  CHECK_THROWS_WITH(calibrate(calibration_target<double>{3.2, -5.0}, o, law), Catch::Contains("target sigma_0") && Catch::Contains("-5"));
+  CHECK_THROWS_AS(calibrate(calibration_target<double>{3.2, nan}, o, law), invalid_argument);
+  o.ratio_max = 0.05;
+  CHECK_THROWS_WITH(calibrate(calibration_target<double>{3.2, 2.9e6}, o, law), Catch::Contains("SD/Av range"));
+  o = {};
+  o.tests = 2;
+  CHECK_THROWS_WITH(calibrate(calibration_target<double>{3.2, 2.9e6}, o, law), Catch::Contains("tests per evaluation"));
+  o = {};
+  o.confidence = 0.5;
+  CHECK_THROWS_WITH(calibrate(calibration_target<double>{3.2, 2.9e6}, o, law), Catch::Contains("0.5"));
+  CHECK(law.calls == 0);
+}
+
+TEST_CASE("calibrate: a model with no scatter is an error naming the evaluation", "[calibrate]") {
+  auto flat = [](double mean, double, std::uint64_t, std::size_t n) { return std::vector<double>(n, mean); };
+  CHECK_THROWS_AS(calibrate(calibration_target<double>{3.2, 2.9e6}, calibration_options{}, flat), numerical_error);
+  auto negative = [](double, double, std::uint64_t, std::size_t n) { return std::vector<double>(n, -1.0); };
+  CHECK_THROWS_WITH(calibrate(calibration_target<double>{3.2, 2.9e6}, calibration_options{}, negative),
+                    Catch::Contains("-1"));
+}
+
+TEST_CASE("calibrate: sigma_0 that stops growing with Av is reported unreachable, not chased", "[calibrate]") {
+  // sigma_0 = min(5.8 Av, 1.5 MPa) (x the sample's eta^(1/g)): the tests "cap" above Av ~ 260 kPa, as
+  // DEM tests that reach the displacement cap before they break. Target 2.9 MPa: out of reach.
+  auto capped = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
+    const double r = sd / mean, m = 3.2 * std::pow(r, -0.8), s = std::min(5.8 * mean, 1.5e6);
+    random_engine e = make_stream(seed, 0);
+    forward_sample<double> out;
+    for (std::size_t i = 0; i < n; ++i) out.strengths.push_back(s * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m));
+    out.capped = 5.8 * mean > 1.5e6 ? n : 0;
+    return out;
+  };
+  calibration_options o;
+  const auto r = calibrate(calibration_target<double>{3.2, 2.9e6}, o, capped);
+  CHECK(r.status == calibration_status::unreachable);
+  CHECK_THAT(r.message, Catch::Contains("sigma_0") && Catch::Contains("unreachable") && Catch::Contains("displacement cap"));
+  CHECK(std::isnan(r.mean));
+  CHECK_FALSE(r.verification);
+  CHECK(std::abs(double(r.scale_exponent)) < 0.1);
+  // One rescaled evaluation showed it (slope 0 between Av_0 and Av_1, both capped); no chase.
+  CHECK(r.scale_iterations == 1);
+  CHECK(r.evaluations.back().capped == o.tests);
+}
+
+TEST_CASE("calibrate: a curve that jumps over the target is not converged, the closer side kept", "[calibrate]") {
+  // m = 5 below r = 1, 2 from r = 1 on (x kappa): no r gives m* = 3.
+  auto step = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
+    const double m = sd / mean < 1 ? 5.0 : 2.0;
+    random_engine e = make_stream(seed, 0);
+    std::vector<double> x(n);
+    for (auto& v : x) v = 5.8 * mean * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m);
+    return x;
+  };
+  calibration_options o;
+  const auto r = calibrate(calibration_target<double>{3.0, 2.9e6}, o, step);
+  CHECK(r.status == calibration_status::not_converged);
+  CHECK_THAT(r.message, Catch::Contains("jumps over the target"));
+  // The search stopped once the bracket of ln r was as narrow as the m tolerance, around r = 1.
+  CHECK(std::abs(std::log(double(r.ratio))) <= 2 * r.tolerance.ratio);
+  std::size_t searched = 0;
+  for (const auto& e : r.evaluations) searched += e.phase == calibration_phase::search;
+  CHECK(searched <= 12);
+  REQUIRE(r.verification);  // the best point is still verified and reported
+}
