@@ -24,8 +24,13 @@ foreach(_src IN LISTS _examples)
   if(CRUSH_BUILD_TESTS)
     set(_dir ${CMAKE_CURRENT_BINARY_DIR}/run/${_name})
     file(MAKE_DIRECTORY ${_dir})
+    add_test(NAME "example: ${_name} (fresh directory)"
+             COMMAND ${CMAKE_COMMAND} -DDIR=${_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/fresh_dir.cmake)
+    set_tests_properties("example: ${_name} (fresh directory)" PROPERTIES LABELS "example"
+                         FIXTURES_SETUP "example_dir_${_name}")
     add_test(NAME "example: ${_name}" COMMAND example_${_name} WORKING_DIRECTORY ${_dir})
-    set_tests_properties("example: ${_name}" PROPERTIES LABELS "example" TIMEOUT 600)
+    set_tests_properties("example: ${_name}" PROPERTIES LABELS "example" TIMEOUT 600
+                         FIXTURES_REQUIRED "example_dir_${_name}")
   endif()
 endforeach()
 

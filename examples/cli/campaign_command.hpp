@@ -180,6 +180,7 @@ struct campaign_command {
     p.set("--failure", engine.failure);
     p.set("--bond-reference", engine.reference);
     p.set("--moments", engine.moments);
+    p.set("--seat", engine.seat);
     if (engine.solver == "fire") {
       p.set("--fire-increment", engine.fire_increment);
       p.set("--fire-tolerance", engine.fire_tolerance);

@@ -93,6 +93,30 @@ campaign_parameters describe_campaign(const particle_design<T>& design, const M&
   return p;
 }
 
+/// The row of results.csv for test `index` of seed `seed` (s_k), from its result on a grain of
+/// `n_spheres` sub-spheres; wall time, thread and rank are the caller's to fill.
+template <std::floating_point T>
+campaign_row<T> make_campaign_row(std::uint64_t index, std::uint64_t seed, const test_result<T>& res,
+                                  std::size_t n_spheres) {
+  campaign_row<T> row;
+  row.index = index;
+  row.seed = seed;
+  row.peak_force = res.peak_force;
+  row.sigma = res.sigma;
+  row.displacement_at_peak = res.displacement_at_peak;
+  row.bonds_broken = res.bonds_broken;
+  row.bonds_broken_tension = res.bonds_broken_tension;
+  row.bonds_broken_shear = res.bonds_broken_shear;
+  row.bonds_initial = res.bonds_initial;
+  row.fragments = res.fragments;
+  row.largest_fragment_fraction = res.largest_fragment_fraction;
+  row.steps = res.steps;
+  row.reason = res.reason;
+  row.n_spheres = n_spheres;
+  row.diameter = res.diameter;
+  return row;
+}
+
 /// Runs the tests of a campaign: test k of master seed S has seed s_k = stream_seed(S, k) and
 ///   bond strengths  from make_stream(s_k, 0),
 ///   its packing     from packing seed stream_seed(s_k, 1) (new_packing_per_test),
@@ -140,22 +164,7 @@ class campaign_runner {
       abandon_watch watch{abandon_};
       const test_result<T> res = test_->run(strengths_, watch);
       if (res.reason == stop_reason::observer) return std::nullopt;  // abandoned: not a result
-      campaign_row<T> row;
-      row.index = index;
-      row.seed = s;
-      row.peak_force = res.peak_force;
-      row.sigma = res.sigma;
-      row.displacement_at_peak = res.displacement_at_peak;
-      row.bonds_broken = res.bonds_broken;
-      row.bonds_broken_tension = res.bonds_broken_tension;
-      row.bonds_broken_shear = res.bonds_broken_shear;
-      row.bonds_initial = res.bonds_initial;
-      row.fragments = res.fragments;
-      row.largest_fragment_fraction = res.largest_fragment_fraction;
-      row.steps = res.steps;
-      row.reason = res.reason;
-      row.n_spheres = grain->size();
-      row.diameter = res.diameter;
+      campaign_row<T> row = make_campaign_row(index, s, res, grain->size());
       row.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       row.rank = rank_;
       row.thread = thread_;

@@ -229,6 +229,7 @@ void describe_setup(const test_setup<T>& s, campaign_parameters& p) {
   p.set("setup.platen_young", s.platen_young);
   p.set("setup.failure", to_string(s.failure));
   p.set("setup.moments", s.moments);
+  p.set("setup.seat", s.seat);
   p.set("setup.bond_reference", detail::to_string(s.reference));
   p.set("setup.solver", to_string(s.integrator));
   p.set("setup.damping", s.damping);
@@ -255,6 +256,7 @@ void describe_setup(const test_setup<T>& s, campaign_parameters& p) {
     p.set("setup.event.pivot_tolerance", s.event.pivot_tolerance);
     p.set("setup.event.stiffness_tolerance", s.event.stiffness_tolerance);
     p.set("setup.event.max_free_travel", s.event.max_free_travel);
+    p.set("setup.event.throw_on_mechanism", s.event.throw_on_mechanism);
   }
   const test_options<T>& t = s.test;
   p.set("setup.velocity", t.velocity);

@@ -903,13 +903,14 @@ class event_driven_test {
         std::optional<stop_reason> r;
         for (;;) {
           save_state();
-          // Many breaks at once: a new factorisation is cheaper than their rank-1 downdates
-          // (measured costs of both in this run; the constructor's factorisation to start).
+          // Many breaks at once: a new factorisation is cheaper than their rank-1 downdates. The
+          // choice changes the rounding of every later solve, so it is made from a cost model of
+          // the pattern (a rank-1 modification touches at most nnz(L) entries; a factorisation
+          // costs factorization_work()), never from measured times: a result must not depend
+          // on the machine's load (campaigns are reproducible bit for bit, docs/campaign.md).
           if (group_.size() > 1) {
-            const double per_term = w_.stats.rank1 > 0 ? w_.stats.update_seconds / static_cast<double>(w_.stats.rank1)
-                                                       : t_.factor_seconds_ / 400.0;
-            if (static_cast<double>(group_.size() * static_cast<std::size_t>(t_.bond_terms())) * per_term >
-                t_.factor_seconds_)
+            const double terms = static_cast<double>(group_.size() * static_cast<std::size_t>(t_.bond_terms()));
+            if (terms * static_cast<double>(t_.start_.factor.factor_nonzeros()) > t_.start_.factor.factorization_work())
               w_.dirty = true;
           }
           for (const auto& [b, mode] : group_) break_bond(b, mode);

@@ -150,6 +150,14 @@ class sparse_ldlt {
 
   index size() const noexcept { return n_; }
   std::size_t factor_nonzeros() const noexcept { return li_.size(); }
+  /// The multiply-adds of one numeric factorisation, sum over columns of (count of L's column)^2
+  /// (the left-looking up-looking LDL^T of Davis 2005 does that many): a cost model that depends
+  /// on the pattern only, never on a clock.
+  double factorization_work() const noexcept {
+    double w = 0;
+    for (const index c : lnz_) w += static_cast<double>(c) * static_cast<double>(c + 1);
+    return w;
+  }
   index max_row_count() const noexcept { return max_row_count_; }
   const std::vector<index>& column_pointers() const noexcept { return ap_; }
   const std::vector<index>& row_indices() const noexcept { return ai_; }

@@ -177,12 +177,13 @@ TEST_CASE("files: summaries of degenerate campaigns say why there is no fit", "[
 TEST_CASE("files: describe_setup knows every field of test_setup", "[campaign][files]") {
   // campaign.json must record every setting that changes a result, or a resumed campaign could
   // mix results of two settings. describe_setup (crush/campaign/parameters.hpp) lists the fields
-  // one by one; when a field is added to test_setup, test_options, fire_options or material,
+  // one by one; when a field is added to test_setup, test_options, fire_options, event_options or material,
   // these sizes change: add the field to describe_setup, then update the sizes here.
   CHECK(sizeof(material<double>) == 32);
   CHECK(sizeof(test_options<double>) == 88);
   CHECK(sizeof(fire_options) == 112);
-  CHECK(sizeof(test_setup<double>) == 272);
+  CHECK(sizeof(event_options<double>) == 80);
+  CHECK(sizeof(test_setup<double>) == 352);
   // And each described field does change the description.
   const auto text = [](const test_setup<double>& s) {
     campaign_parameters p;
@@ -201,4 +202,16 @@ TEST_CASE("files: describe_setup knows every field of test_setup", "[campaign][f
   const std::string fire = text(s);
   s.fire.force_tolerance *= 2;
   CHECK(text(s) != fire);
+  s = base;
+  s.seat = true;
+  CHECK(text(s) != text(base));
+  s = base;
+  s.integrator = integrator_kind::event;
+  const std::string event = text(s);
+  CHECK(event != text(base));
+  s.event.avalanche = avalanche_rule::all_overloaded;
+  CHECK(text(s) != event);
+  s.event.avalanche = avalanche_rule::most_overloaded;
+  s.event.broken = broken_bond_rule::contact;
+  CHECK(text(s) != event);
 }
