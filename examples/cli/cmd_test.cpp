@@ -209,8 +209,6 @@ CLI::App* add_test(CLI::App& root, int& status) {
   sub->callback([cmd, &status] {
     // Values the options' types accept but the command cannot use (--vtk-every 0 divided by zero).
     if (cmd->vtk_every == 0) throw usage_error("--vtk-every must be >= 1 step, got 0");
-    if (cmd->converge && cmd->engine.solver == "event")
-      throw usage_error("--converge-rate needs an explicit solver (leapfrog, verlet or euler): the event solver is rate-free");
     if (cmd->rate_samples < 1)
       throw usage_error("--rate-samples must be >= 1, got " + std::to_string(cmd->rate_samples));
     if (!(cmd->rate_start >= 0 && std::isfinite(cmd->rate_start)))

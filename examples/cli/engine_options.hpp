@@ -44,7 +44,8 @@ struct engine_options {
 
   /// The defaults of the commands that run many tests (campaign, calibrate, study): the
   /// event-driven solver with bond moments, the only engine fast enough for the paper's 600-test
-  /// samples on two cores (about 1 s per test; FIRE 20-60 s, explicit with moments about 250 s)
+  /// samples on two cores (1.9 CPU s per test in the 600-test main job; FIRE 20-60 s, explicit
+  /// with moments about 250 s: docs/campaign.md)
   /// and one whose accuracy docs/speed-accuracy.md measures. Without moments the bonded network
   /// left after the flaws break is a mechanism (docs/engine.md). `crush test` keeps the paper's
   /// YADE test (explicit leapfrog, no moments).

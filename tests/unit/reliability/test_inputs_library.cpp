@@ -387,4 +387,6 @@ TEST_CASE("input: converge_rate", "[reliability][inputs][engine]") {
   CHECK_THROWS_WITH(converge_rate<double>(a, one, s, 0.05, 0.02, 31), Contains("rate-convergence halvings must be in [1, 30], got 31"));
   s.integrator = integrator_kind::fire;
   CHECK_THROWS_WITH(converge_rate<double>(a, one, s, 0.05, 0.02), Contains("FIRE is rate-free"));
+  s.integrator = integrator_kind::event;
+  CHECK_THROWS_WITH(converge_rate<double>(a, one, s, 0.05, 0.02), Contains("the event solver is rate-free"));
 }
