@@ -1497,21 +1497,12 @@ class event_driven_test {
     T free_start_ = std::numeric_limits<T>::quiet_NaN();  // start of a zero-stiffness phase
   };
 
-  // The grain has lost its load path when no fragment of intact bonds touches both platens, or
-  // when it has split (largest fragment below split_fraction of the mass): diametral_test's rule.
+  // diametral_test's rule (crush::load_path_lost), with the active set's platen contacts.
   bool load_path_lost(const work& w) const {
-    std::vector<std::uint32_t> label;
-    const auto [count, largest] = fragment_statistics(grain_, w.intact_mask, &label);
-    (void)count;
-    if (largest < opts_.split_fraction) return true;
-    std::vector<std::uint8_t> touches(grain_.size(), 0);
-    for (std::size_t s = 0; s < grain_.size(); ++s) {
-      if (w.top_on[s] && top_overlap(w, s) > T(0)) touches[label[s]] |= 1;
-      if (w.bottom_on[s] && bottom_overlap(w, s) > T(0)) touches[label[s]] |= 2;
-    }
-    for (std::uint8_t t : touches)
-      if (t == 3) return false;
-    return true;
+    return crush::load_path_lost(
+        grain_, w.intact_mask, opts_.split_fraction,
+        [&](std::size_t s) { return w.top_on[s] && top_overlap(w, s) > T(0); },
+        [&](std::size_t s) { return w.bottom_on[s] && bottom_overlap(w, s) > T(0); });
   }
 
   agglomerate<T> grain_;
