@@ -9,19 +9,22 @@ import os
 import random
 import unittest
 
-from crushcli import DATA_DIR, SANITIZED, CrushTestCase, run
+from crushcli import DATA_DIR, CrushTestCase, run
 
 SPHERES = os.path.join(DATA_DIR, "grains", "small60_spheres.csv")
 BONDS = os.path.join(DATA_DIR, "grains", "small60_bonds.csv")
 GRAIN = ["--spheres", SPHERES, "--bonds", BONDS, "--solver", "event", "--moments", "--threads", "2"]
-N = 6 if SANITIZED else 12  # tests per evaluation
+# Tests per evaluation: the same in every build, so that the (seeded, deterministic) scan is the same.
+# With 6 tests the m estimate scatters by about 1/sqrt(6) ~ 40 % (the sanitized run once gave m in
+# [3.20, 5.03] over SD/Av in [0.3, 2], excluding the target); 12 tests give [2.06, 3.75].
+N = 12
 # Few evaluations: the ends of the range, loose tolerances (the search of the library is tested
 # in tests/unit/calibrate with a synthetic law).
 FAST = ["--tests", N, "--max-strain", "0.3", "--scan-points", "2", "--ratio-min", "0.3", "--ratio-max", "2",
         "--m-tolerance", "0.05", "--sigma0-tolerance", "0.02", "--max-evaluations", "10"]
 KEYS = ["mean", "sd", "sd_over_mean", "achieved_m", "achieved_sigma0", "achieved_m_bounds",
         "achieved_sigma0_bounds", "evaluations", "wall_seconds"]
-TARGET_M = "3"  # inside the m range of SD/Av in [0.3, 2] on this grain (about 2.1 .. 3.8)
+TARGET_M = "3"  # inside the m range of SD/Av in [0.3, 2] on this grain with N tests (2.06 .. 3.75)
 TARGET_S = "2.5e5"  # sigma_0 is about 2e5 Pa at Av = 500 kPa: a modest Av step
 
 
