@@ -27,11 +27,11 @@ template <std::floating_point T>
 struct agglomerate {
   using value_type = T;
 
-  std::vector<vec3<T>> centres;   // m
-  std::vector<T> radii;           // m
-  std::vector<bond_pair> bonds;   // sorted by (i, j)
-  std::vector<T> bond_length;     // m: centre distance when the bond was made (reference state)
-  T diameter = T(0);              // m: the grain diameter d of sigma = F / d^2 (0: not set)
+  std::vector<vec3<T>> centres;   ///< m
+  std::vector<T> radii;           ///< m
+  std::vector<bond_pair> bonds;   ///< sorted by (i, j)
+  std::vector<T> bond_length;     ///< m: centre distance when the bond was made (reference state)
+  T diameter = T(0);              ///< m: the grain diameter d of sigma = F / d^2 (0: not set)
 
   std::size_t size() const noexcept { return radii.size(); }
   std::size_t bond_count() const noexcept { return bonds.size(); }

@@ -21,7 +21,7 @@ template <std::floating_point T>
 struct bond_rule {
   enum class kind { interaction_factor, gap };
   kind type = kind::interaction_factor;
-  T value = T(1.1);  // default_interaction_factor
+  T value = T(1.1);  ///< default_interaction_factor
 
   /// YADE: pairs with centre distance < f (R1 + R2), i.e. gap < (f - 1)(R1 + R2); f >= 1.
   static bond_rule interaction_factor(T f) {
@@ -84,11 +84,11 @@ template <std::floating_point T>
 struct bond_report {
   std::size_t n_spheres = 0;
   std::size_t n_bonds = 0;
-  T coordination = T(0);            // 2 B / N
-  std::size_t n_fragments = 0;      // connected components of the bond graph
-  std::size_t largest_fragment = 0; // sub-spheres in the largest one
-  std::size_t unbonded = 0;         // sub-spheres without any bond
-  bool connected = false;           // one fragment holds every sub-sphere
+  T coordination = T(0);            ///< 2 B / N
+  std::size_t n_fragments = 0;      ///< connected components of the bond graph
+  std::size_t largest_fragment = 0; ///< sub-spheres in the largest one
+  std::size_t unbonded = 0;         ///< sub-spheres without any bond
+  bool connected = false;           ///< one fragment holds every sub-sphere
 };
 
 template <std::floating_point T>

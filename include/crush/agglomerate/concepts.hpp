@@ -12,8 +12,8 @@ namespace crush {
 /// boundary point (> 0 inside, < 0 outside) and the outward unit normal there.
 template <std::floating_point T>
 struct boundary_query {
-  T depth;           // m: distance from p to the boundary, positive inside the shape
-  vec3<T> normal;    // outward unit normal at the boundary point nearest to p
+  T depth;           ///< m: distance from p to the boundary, positive inside the shape
+  vec3<T> normal;    ///< outward unit normal at the boundary point nearest to p
 };
 
 /// A closed region of space that can be filled with sub-spheres. `query` must return an exact

@@ -59,9 +59,9 @@ class union_find {
 /// their smallest sub-sphere index (so labels do not depend on the order of the bonds).
 struct components {
   std::vector<std::uint32_t> label;
-  std::vector<std::size_t> sizes;  // sub-spheres per fragment, indexed by label
+  std::vector<std::size_t> sizes;  ///< sub-spheres per fragment, indexed by label
   std::size_t count = 0;
-  std::vector<std::uint32_t> scratch;  // storage reused by connected_components
+  std::vector<std::uint32_t> scratch;  ///< storage reused by connected_components
   /// Sub-spheres in the largest fragment (0 for an empty grain).
   std::size_t largest() const noexcept {
     return sizes.empty() ? 0 : *std::max_element(sizes.begin(), sizes.end());

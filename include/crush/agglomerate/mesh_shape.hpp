@@ -25,8 +25,8 @@ namespace crush {
 /// A triangle soup with shared vertices: what the STL and OBJ readers return.
 template <std::floating_point T>
 struct triangle_mesh {
-  std::vector<vec3<T>> vertices;                      // m
-  std::vector<std::array<std::uint32_t, 3>> triangles;  // vertex indices, counter-clockwise seen from outside
+  std::vector<vec3<T>> vertices;                      ///< m
+  std::vector<std::array<std::uint32_t, 3>> triangles;  ///< vertex indices, counter-clockwise seen from outside
 
   /// Volume by the divergence theorem, sum v0 . (v1 x v2) / 6: negative when the triangles face inward.
   T signed_volume() const {

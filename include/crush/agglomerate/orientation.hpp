@@ -79,8 +79,8 @@ T height_along_z(const agglomerate<T>& a) {
 /// What seat_stably did.
 template <std::floating_point T>
 struct seat_report {
-  mat3<T> rotation = mat3<T>::Identity();  // applied about the centre of volume
-  T height_before = 0, height_after = 0;   // m
+  mat3<T> rotation = mat3<T>::Identity();  ///< applied about the centre of volume
+  T height_before = 0, height_after = 0;   ///< m
   std::size_t evaluations = 0;
 };
 

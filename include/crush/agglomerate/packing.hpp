@@ -27,15 +27,15 @@ namespace crush {
 /// largest radius at which they fit.
 template <std::floating_point T>
 struct packing_options {
-  std::size_t count = 0;       // number of sub-spheres (0: as many as fit)
-  T radius = T(0);             // m: mean sub-sphere radius (0: the largest for `count`)
-  T polydispersity = T(0);     // radii uniform in [R(1-p), R(1+p)] (YADE's rRelFuzz), 0 <= p < 1
-  std::uint64_t seed = 1;      // the packing is a pure function of (shape, options)
+  std::size_t count = 0;       ///< number of sub-spheres (0: as many as fit)
+  T radius = T(0);             ///< m: mean sub-sphere radius (0: the largest for `count`)
+  T polydispersity = T(0);     ///< radii uniform in [R(1-p), R(1+p)] (YADE's rRelFuzz), 0 <= p < 1
+  std::uint64_t seed = 1;      ///< the packing is a pure function of (shape, options)
   // Relative inflation delta of the radii while relaxing: the relaxation stops when every overlap
   // of the inflated spheres is below 0.9 delta of the radius sum, so that the true spheres are
   // separated by gaps of at least 0.1 delta (r_i + r_j) and lie at least 0.1 delta r_i inside.
   T inflation = T(2e-3);
-  std::size_t max_iterations = 0;  // FIRE steps per relaxation (0: automatic)
+  std::size_t max_iterations = 0;  ///< FIRE steps per relaxation (0: automatic)
   // After packing at the requested radius, compress to jamming (radii grown until the spheres
   // lock, s_J) and scale the radii back: the structure is then the jammed one, every jammed
   // contact a gap of the same relative size 1 - 1/s_J (reported as jamming_scale).
@@ -46,13 +46,13 @@ struct packing_options {
 template <std::floating_point T>
 struct packing_report {
   std::size_t n_spheres = 0;
-  T mean_radius = T(0);     // m
-  T solid_fraction = T(0);  // volume of the sub-spheres / volume of the shape
-  T max_overlap = T(0);     // m: max over pairs of r_i + r_j - |x_i - x_j| (< 0: the smallest gap)
-  T min_clearance = T(0);   // m: min over sub-spheres of (distance of the centre inside the boundary - r)
-  std::size_t iterations = 0;   // FIRE steps over all relaxations
-  std::size_t relaxations = 0;  // energy minimisations run (1 when radius and count are given)
-  T jamming_scale = T(0);       // s_J when options.jam (0 otherwise): radii could grow by s_J
+  T mean_radius = T(0);     ///< m
+  T solid_fraction = T(0);  ///< volume of the sub-spheres / volume of the shape
+  T max_overlap = T(0);     ///< m: max over pairs of r_i + r_j - |x_i - x_j| (< 0: the smallest gap)
+  T min_clearance = T(0);   ///< m: min over sub-spheres of (distance of the centre inside the boundary - r)
+  std::size_t iterations = 0;   ///< FIRE steps over all relaxations
+  std::size_t relaxations = 0;  ///< energy minimisations run (1 when radius and count are given)
+  T jamming_scale = T(0);       ///< s_J when options.jam (0 otherwise): radii could grow by s_J
 };
 
 /// A packing: the sub-spheres (as an agglomerate without bonds, diameter set) and its report.

@@ -36,10 +36,10 @@ namespace crush {
 template <std::floating_point T>
 struct forward_sample {
   std::vector<T> strengths;
-  bool reused = false;      // read back from an earlier run (a resumed campaign), not computed now
-  std::string location;     // e.g. the campaign directory; empty for an in-memory model
-  double wall_seconds = 0;  // of this call
-  std::size_t capped = 0;   // tests that ended at a displacement cap or step limit, not by breaking
+  bool reused = false;      ///< read back from an earlier run (a resumed campaign), not computed now
+  std::string location;     ///< e.g. the campaign directory; empty for an in-memory model
+  double wall_seconds = 0;  ///< of this call
+  std::size_t capped = 0;   ///< tests that ended at a displacement cap or step limit, not by breaking
 };
 
 /// A forward model: (Av, SD, master seed, tests) -> the strengths of `tests` tests whose bond
@@ -56,8 +56,8 @@ concept ForwardModel = std::floating_point<T> && requires(F& f, T mean, T sd, st
 /// The target Weibull law (the experiments' m and sigma_0).
 template <std::floating_point T>
 struct calibration_target {
-  T m = T(0);       // Weibull modulus
-  T sigma0 = T(0);  // characteristic strength (Pa)
+  T m = T(0);       ///< Weibull modulus
+  T sigma0 = T(0);  ///< characteristic strength (Pa)
 
   void validate() const {
     require_positive("calibration: target m", m);
@@ -68,22 +68,22 @@ struct calibration_target {
 /// How the calibration searches. Tolerances of 0 are derived from the sampling error of an
 /// evaluation of `tests` strengths (a quarter of the standard error, see calibration_tolerances).
 struct calibration_options {
-  double ratio_min = 0.1;          // the searched range of r = SD/Av
+  double ratio_min = 0.1;          ///< the searched range of r = SD/Av
   double ratio_max = 3.0;
-  std::size_t scan_points = 4;     // r values log-spaced over the range, evaluated first (>= 2: the ends)
-  double initial_mean = 500e3;     // Av of the search of r (Pa): the paper's tentative Av
-  std::size_t tests = 300;         // tests per evaluation
-  std::uint64_t seed = 1;          // master seed of every search evaluation (common random numbers)
-  std::optional<std::uint64_t> verify_seed;  // master seed of the verification (default: seed + 1)
-  std::size_t verify_tests = 0;    // tests of the verification (0: `tests`)
-  bool verify = true;              // run the verification campaign
-  double m_tolerance = 0;          // |m(r)/m* - 1| accepted in the search of r (0: derived)
-  double sigma0_tolerance = 0;     // |sigma_0(Av)/sigma_0* - 1| accepted in the scaling check (0: derived)
-  double ratio_tolerance = 0;      // the search stops when the bracket of ln r is this narrow (0: the m tolerance)
-  std::size_t max_evaluations = 25;  // in all (the verification not counted)
-  std::size_t max_scale_iterations = 6;  // evaluations of the Av iteration per pass
-  std::size_t max_passes = 3;      // r search + Av iteration, repeated while m drifts at the new Av
-  double confidence = 0.90;        // of the reported bounds (pivotal tables: 0.8, 0.9, 0.95, 0.98)
+  std::size_t scan_points = 4;     ///< r values log-spaced over the range, evaluated first (>= 2: the ends)
+  double initial_mean = 500e3;     ///< Av of the search of r (Pa): the paper's tentative Av
+  std::size_t tests = 300;         ///< tests per evaluation
+  std::uint64_t seed = 1;          ///< master seed of every search evaluation (common random numbers)
+  std::optional<std::uint64_t> verify_seed;  ///< master seed of the verification (default: seed + 1)
+  std::size_t verify_tests = 0;    ///< tests of the verification (0: `tests`)
+  bool verify = true;              ///< run the verification campaign
+  double m_tolerance = 0;          ///< |m(r)/m* - 1| accepted in the search of r (0: derived)
+  double sigma0_tolerance = 0;     ///< |sigma_0(Av)/sigma_0* - 1| accepted in the scaling check (0: derived)
+  double ratio_tolerance = 0;      ///< the search stops when the bracket of ln r is this narrow (0: the m tolerance)
+  std::size_t max_evaluations = 25;  ///< in all (the verification not counted)
+  std::size_t max_scale_iterations = 6;  ///< evaluations of the Av iteration per pass
+  std::size_t max_passes = 3;      ///< r search + Av iteration, repeated while m drifts at the new Av
+  double confidence = 0.90;        ///< of the reported bounds (pivotal tables: 0.8, 0.9, 0.95, 0.98)
 
   void validate() const {
     require_positive("calibration: minimum SD/Av", ratio_min);
@@ -127,9 +127,9 @@ inline double relative_se_sigma0(double m, std::size_t n) { return std::sqrt(1.1
 /// 1, so a finer r changes m by less than the tolerance (and by far less than its sampling error);
 /// narrower brackets only find the jumps of the curve.
 struct calibration_tolerances {
-  double m = 0;       // relative
-  double sigma0 = 0;  // relative
-  double ratio = 0;   // of ln r
+  double m = 0;       ///< relative
+  double sigma0 = 0;  ///< relative
+  double ratio = 0;   ///< of ln r
 };
 inline calibration_tolerances tolerances_for(const calibration_options& o, double target_m) {
   calibration_tolerances t;
@@ -151,20 +151,20 @@ inline constexpr std::string_view name(calibration_phase p) noexcept {
 /// One run of the forward model and its Weibull fit.
 template <std::floating_point T>
 struct calibration_evaluation {
-  std::size_t number = 0;  // 1, 2, ... in the order they were asked for
+  std::size_t number = 0;  ///< 1, 2, ... in the order they were asked for
   calibration_phase phase = calibration_phase::scan;
   std::size_t pass = 1;
-  T mean = T(0), sd = T(0);  // Pa
-  T ratio = T(0);            // SD/Av
+  T mean = T(0), sd = T(0);  ///< Pa
+  T ratio = T(0);            ///< SD/Av
   std::uint64_t seed = 0;
   std::size_t tests = 0;
-  std::size_t n_fitted = 0;  // strengths > 0
-  std::size_t n_zero = 0;    // tests that carried no force
-  std::size_t capped = 0;    // tests the model says ended at a cap, not by breaking (their sigma is a lower bound)
+  std::size_t n_fitted = 0;  ///< strengths > 0
+  std::size_t n_zero = 0;    ///< tests that carried no force
+  std::size_t capped = 0;    ///< tests the model says ended at a cap, not by breaking (their sigma is a lower bound)
   stats::weibull_fit<T> fit;
   stats::weibull_bounds<T> bounds;
-  bool reused = false;       // the model read it back (a resumed campaign)
-  bool cached = false;       // asked for before in this calibration (no model call)
+  bool reused = false;       ///< the model read it back (a resumed campaign)
+  bool cached = false;       ///< asked for before in this calibration (no model call)
   std::string location;
   double wall_seconds = 0;
 };
@@ -187,9 +187,9 @@ struct calibration_result {
   std::string message;
   calibration_target<T> target;
   calibration_tolerances tolerance;
-  T mean = std::numeric_limits<T>::quiet_NaN();   // Av (Pa)
-  T sd = std::numeric_limits<T>::quiet_NaN();     // SD (Pa)
-  T ratio = std::numeric_limits<T>::quiet_NaN();  // SD/Av
+  T mean = std::numeric_limits<T>::quiet_NaN();   ///< Av (Pa)
+  T sd = std::numeric_limits<T>::quiet_NaN();     ///< SD (Pa)
+  T ratio = std::numeric_limits<T>::quiet_NaN();  ///< SD/Av
   // The search seeds' fit at (Av, SD): the last evaluation of the Av iteration.
   T search_m = std::numeric_limits<T>::quiet_NaN();
   T search_sigma0 = std::numeric_limits<T>::quiet_NaN();
@@ -197,19 +197,19 @@ struct calibration_result {
   T achievable_m_low = std::numeric_limits<T>::quiet_NaN();
   T achievable_m_high = std::numeric_limits<T>::quiet_NaN();
   T ratio_min = T(0), ratio_max = T(0);
-  bool monotone = true;  // m falls with r at every evaluated r
-  std::vector<std::pair<T, T>> crossings;  // r brackets in which m(r) crosses the target (first pass)
+  bool monotone = true;  ///< m falls with r at every evaluated r
+  std::vector<std::pair<T, T>> crossings;  ///< r brackets in which m(r) crosses the target (first pass)
   // The scaling check: sigma_0 proportional to Av at fixed r?
-  bool scaling_holds = false;       // the first rescaled Av gave sigma_0* within the tolerance
-  T scale_exponent = std::numeric_limits<T>::quiet_NaN();  // d ln sigma_0 / d ln Av measured (1: proportional)
-  T first_scale_error = std::numeric_limits<T>::quiet_NaN();  // sigma_0(Av_1)/sigma_0* - 1 at the first rescaled Av
-  std::size_t scale_iterations = 0; // evaluations of the Av iteration (last pass)
+  bool scaling_holds = false;       ///< the first rescaled Av gave sigma_0* within the tolerance
+  T scale_exponent = std::numeric_limits<T>::quiet_NaN();  ///< d ln sigma_0 / d ln Av measured (1: proportional)
+  T first_scale_error = std::numeric_limits<T>::quiet_NaN();  ///< sigma_0(Av_1)/sigma_0* - 1 at the first rescaled Av
+  std::size_t scale_iterations = 0; ///< evaluations of the Av iteration (last pass)
   std::size_t passes = 0;
   // The verification campaign on fresh seeds.
   std::optional<calibration_evaluation<T>> verification;
-  bool m_in_bounds = false, sigma0_in_bounds = false;  // the target within the verification's bounds
-  std::vector<calibration_evaluation<T>> evaluations;  // every evaluation, in order (the verification last)
-  std::size_t model_calls = 0;  // evaluations that called the model (not cached)
+  bool m_in_bounds = false, sigma0_in_bounds = false;  ///< the target within the verification's bounds
+  std::vector<calibration_evaluation<T>> evaluations;  ///< every evaluation, in order (the verification last)
+  std::size_t model_calls = 0;  ///< evaluations that called the model (not cached)
   double wall_seconds = 0;
 };
 

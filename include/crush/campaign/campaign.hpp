@@ -36,21 +36,21 @@ namespace crush {
 /// `interrupt` and the output settings may change between a campaign and its resumption; the
 /// rest is recorded in campaign.json and compared.
 struct campaign_options {
-  std::size_t tests = 600;         // tests 0 .. tests-1 (the paper: hundreds)
-  std::uint64_t seed = 1;          // master seed: test k draws from streams of stream_seed(seed, k)
-  unsigned threads = 0;            // worker threads; 0: std::thread::hardware_concurrency()
-  std::filesystem::path out;       // campaign directory; empty: nothing is written (no resume)
-  bool resume = false;             // continue the campaign in `out` (same parameters), skipping finished tests
+  std::size_t tests = 600;         ///< tests 0 .. tests-1 (the paper: hundreds)
+  std::uint64_t seed = 1;          ///< master seed: test k draws from streams of stream_seed(seed, k)
+  unsigned threads = 0;            ///< worker threads; 0: std::thread::hardware_concurrency()
+  std::filesystem::path out;       ///< campaign directory; empty: nothing is written (no resume)
+  bool resume = false;             ///< continue the campaign in `out` (same parameters), skipping finished tests
   strength_draw draw = strength_draw::independent;
-  std::size_t convergence_every = 50;  // checkpoints of the convergence table (the paper's Figs. 5, 10)
-  double confidence = 0.90;            // of the bounds: 0.80, 0.90, 0.95 or 0.98 (pivotal tables)
-  std::string distribution_label;      // identifies a strength law crush cannot describe itself
-  campaign_parameters extra_parameters;  // more parameters to record and compare (compared first)
-  campaign_parameters info;              // recorded in campaign.json and summary.json, never compared
-  std::size_t max_new_tests = 0;       // start at most this many tests in this run (0: all)
-  const std::atomic<bool>* interrupt = nullptr;  // set it to stop now: tests in flight are abandoned
-  std::chrono::milliseconds poll_period{100};    // how often the interrupt and the progress are looked at
-  bool write_outputs = true;           // summary.json, convergence.csv, survival.csv into `out`
+  std::size_t convergence_every = 50;  ///< checkpoints of the convergence table (the paper's Figs. 5, 10)
+  double confidence = 0.90;            ///< of the bounds: 0.80, 0.90, 0.95 or 0.98 (pivotal tables)
+  std::string distribution_label;      ///< identifies a strength law crush cannot describe itself
+  campaign_parameters extra_parameters;  ///< more parameters to record and compare (compared first)
+  campaign_parameters info;              ///< recorded in campaign.json and summary.json, never compared
+  std::size_t max_new_tests = 0;       ///< start at most this many tests in this run (0: all)
+  const std::atomic<bool>* interrupt = nullptr;  ///< set it to stop now: tests in flight are abandoned
+  std::chrono::milliseconds poll_period{100};    ///< how often the interrupt and the progress are looked at
+  bool write_outputs = true;           ///< summary.json, convergence.csv, survival.csv into `out`
 
   void validate() const {
     if (tests == 0) throw invalid_argument("campaign: the number of tests must be >= 1, got 0");
@@ -68,12 +68,12 @@ struct campaign_options {
 /// The result of run_campaign.
 template <std::floating_point T>
 struct campaign_result {
-  std::vector<campaign_row<T>> rows;  // every finished test of index < tests, sorted by index
+  std::vector<campaign_row<T>> rows;  ///< every finished test of index < tests, sorted by index
   campaign_summary<T> summary;
   resume_report resume;
-  std::size_t new_tests = 0;          // tests finished in this run
-  bool complete = false;              // all tests done
-  bool interrupted = false;           // stopped by the interrupt flag, an observer or max_new_tests
+  std::size_t new_tests = 0;          ///< tests finished in this run
+  bool complete = false;              ///< all tests done
+  bool interrupted = false;           ///< stopped by the interrupt flag, an observer or max_new_tests
 };
 
 /// The parameters that define a campaign's results: the options' extra parameters, the scalar

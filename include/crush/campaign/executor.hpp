@@ -36,8 +36,8 @@ class campaign_error : public error {
 
 /// Flags shared by a campaign's calling thread and its workers.
 struct campaign_control {
-  std::atomic<bool> stop{false};     // start no new test; the tests in flight finish and are delivered
-  std::atomic<bool> abandon{false};  // stop now: the tests in flight are abandoned, their results discarded
+  std::atomic<bool> stop{false};     ///< start no new test; the tests in flight finish and are delivered
+  std::atomic<bool> abandon{false};  ///< stop now: the tests in flight are abandoned, their results discarded
 };
 
 /// The number of worker threads for a request of `threads` (0: every core).

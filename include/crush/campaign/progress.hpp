@@ -21,14 +21,14 @@ namespace crush {
 
 /// Where a campaign stands.
 struct campaign_progress {
-  std::size_t total = 0;     // tests of the campaign (indices 0 .. total-1)
-  std::size_t done = 0;      // of them, finished (resumed ones included)
-  std::size_t resumed = 0;   // finished before this run (read back from results.csv)
-  std::size_t new_done = 0;  // finished in this run
-  std::size_t pending = 0;   // to run in this run when it started
-  double elapsed = 0;        // s since this run started
-  unsigned threads = 1;      // worker threads (per rank)
-  unsigned ranks = 1;        // MPI ranks
+  std::size_t total = 0;     ///< tests of the campaign (indices 0 .. total-1)
+  std::size_t done = 0;      ///< of them, finished (resumed ones included)
+  std::size_t resumed = 0;   ///< finished before this run (read back from results.csv)
+  std::size_t new_done = 0;  ///< finished in this run
+  std::size_t pending = 0;   ///< to run in this run when it started
+  double elapsed = 0;        ///< s since this run started
+  unsigned threads = 1;      ///< worker threads (per rank)
+  unsigned ranks = 1;        ///< MPI ranks
 
   /// Tests per second in this run (0 before the first).
   double rate() const noexcept { return elapsed > 0 && new_done > 0 ? static_cast<double>(new_done) / elapsed : 0.0; }

@@ -39,11 +39,11 @@ namespace crush {
 /// The result of test `index` of a campaign: what results.csv holds, plus its timing.
 template <std::floating_point T>
 struct campaign_row {
-  std::uint64_t index = 0;      // test number k, 0-based
-  std::uint64_t seed = 0;       // s_k = stream_seed(master, k)
-  T peak_force = 0;             // N
-  T sigma = 0;                  // Pa, F / d^2
-  T displacement_at_peak = 0;   // m
+  std::uint64_t index = 0;      ///< test number k, 0-based
+  std::uint64_t seed = 0;       ///< s_k = stream_seed(master, k)
+  T peak_force = 0;             ///< N
+  T sigma = 0;                  ///< Pa, F / d^2
+  T displacement_at_peak = 0;   ///< m
   std::size_t bonds_broken = 0;
   std::size_t bonds_broken_tension = 0;
   std::size_t bonds_broken_shear = 0;
@@ -53,11 +53,11 @@ struct campaign_row {
   std::uint64_t steps = 0;
   stop_reason reason = stop_reason::displacement_cap;
   std::size_t n_spheres = 0;
-  T diameter = 0;               // m, the d of sigma = F / d^2
+  T diameter = 0;               ///< m, the d of sigma = F / d^2
   // Not in results.csv, whose rows must not depend on the run (timings.csv holds them):
-  double wall_seconds = 0;      // s, the whole test (packing and set-up included)
-  unsigned rank = 0;            // MPI rank (0 without MPI)
-  unsigned thread = 0;          // worker thread
+  double wall_seconds = 0;      ///< s, the whole test (packing and set-up included)
+  unsigned rank = 0;            ///< MPI rank (0 without MPI)
+  unsigned thread = 0;          ///< worker thread
 
   /// Equal results (the timing is not compared).
   bool same_result(const campaign_row& o) const noexcept {
@@ -317,10 +317,10 @@ inline log_contents open_log(const std::filesystem::path& p, std::string_view he
 
 /// What opening a campaign directory found.
 struct resume_report {
-  bool resumed = false;             // the directory held a campaign with the same parameters
-  std::size_t rows_loaded = 0;      // results read back from results.csv
-  std::size_t duplicates = 0;       // identical repeated rows ignored
-  std::string discarded_line;       // a half-written last line of results.csv, cut off ("" if none)
+  bool resumed = false;             ///< the directory held a campaign with the same parameters
+  std::size_t rows_loaded = 0;      ///< results read back from results.csv
+  std::size_t duplicates = 0;       ///< identical repeated rows ignored
+  std::string discarded_line;       ///< a half-written last line of results.csv, cut off ("" if none)
 };
 
 /// A campaign directory: campaign.json, results.csv (one row per finished test, in completion

@@ -30,43 +30,43 @@ template <std::floating_point T>
 struct campaign_summary {
   static constexpr T nan = std::numeric_limits<T>::quiet_NaN();
 
-  std::size_t n_tests = 0;     // tests of the campaign
-  std::size_t n_done = 0;      // of them, finished
-  bool complete = false;       // every test 0 .. n_tests-1 finished
-  std::size_t n_fitted = 0;    // strengths in the fit (those > 0)
-  std::size_t n_zero = 0;      // tests whose grain carried no force (sigma = 0: not a Weibull strength)
+  std::size_t n_tests = 0;     ///< tests of the campaign
+  std::size_t n_done = 0;      ///< of them, finished
+  bool complete = false;       ///< every test 0 .. n_tests-1 finished
+  std::size_t n_fitted = 0;    ///< strengths in the fit (those > 0)
+  std::size_t n_zero = 0;      ///< tests whose grain carried no force (sigma = 0: not a Weibull strength)
   T confidence = T(0.9);
 
-  std::optional<stats::weibull_fit<T>> fit;  // maximum likelihood; empty when it cannot be made
-  std::string fit_error;                     // why there is no fit
-  stats::weibull_bounds<T> bounds{};         // pivotal, at `confidence`
-  T m_unbiased = nan;                        // b(n) m_hat (n >= 5)
+  std::optional<stats::weibull_fit<T>> fit;  ///< maximum likelihood; empty when it cannot be made
+  std::string fit_error;                     ///< why there is no fit
+  stats::weibull_bounds<T> bounds{};         ///< pivotal, at `confidence`
+  T m_unbiased = nan;                        ///< b(n) m_hat (n >= 5)
   T anderson_darling = nan;
-  stats::ks_result<T> ks{nan, nan};          // p-value for a fixed law: conservative for a fitted one
+  stats::ks_result<T> ks{nan, nan};          ///< p-value for a fixed law: conservative for a fitted one
 
   std::size_t convergence_every = 50;
-  std::vector<stats::running_point<T>> convergence;  // running fits of the first 50, 100, ... tests
+  std::vector<stats::running_point<T>> convergence;  ///< running fits of the first 50, 100, ... tests
   std::size_t stabilised_at = 0;
   bool stabilised = false;
 
   // The sample (tests 0 .. n_tests-1 that finished).
-  T sigma_mean = nan, sigma_sd = nan, sigma_min = nan, sigma_max = nan;  // Pa
-  T peak_force_mean = nan;                                               // N
+  T sigma_mean = nan, sigma_sd = nan, sigma_min = nan, sigma_max = nan;  ///< Pa
+  T peak_force_mean = nan;                                               ///< N
   double bonds_initial_mean = 0, bonds_broken_mean = 0, bonds_broken_tension_mean = 0, bonds_broken_shear_mean = 0;
   double fragments_mean = 0, largest_fragment_fraction_mean = 0, steps_mean = 0, n_spheres_mean = 0;
   std::vector<std::pair<std::string, std::size_t>> stop_reasons;
 
   // This run.
-  double wall_seconds = 0;    // s, this run
-  double test_seconds = 0;    // s, sum of the wall times of the tests run now
-  unsigned threads = 1;       // worker threads per rank
-  unsigned ranks = 1;         // MPI ranks
-  std::size_t new_tests = 0;  // tests run now
+  double wall_seconds = 0;    ///< s, this run
+  double test_seconds = 0;    ///< s, sum of the wall times of the tests run now
+  unsigned threads = 1;       ///< worker threads per rank
+  unsigned ranks = 1;         ///< MPI ranks
+  std::size_t new_tests = 0;  ///< tests run now
   std::size_t resumed_tests = 0;
   bool interrupted = false;
 
-  campaign_parameters parameters;  // what defines the results (campaign.json)
-  campaign_parameters info;        // recorded, not compared
+  campaign_parameters parameters;  ///< what defines the results (campaign.json)
+  campaign_parameters info;        ///< recorded, not compared
 };
 
 /// The summary of `rows` (any order; rows of index >= n_tests are ignored).

@@ -14,21 +14,21 @@ namespace crush {
 /// What a pair law returns for one step of one pair.
 template <std::floating_point T>
 struct pair_response {
-  vec3<T> force1 = vec3<T>::Zero();   // N, on sphere 1 (sphere 2 gets -force1)
-  vec3<T> torque1 = vec3<T>::Zero();  // N m, on sphere 1
-  vec3<T> torque2 = vec3<T>::Zero();  // N m, on sphere 2
-  failure_mode broke = failure_mode::intact;  // set on the step a bond breaks
-  bool remove = false;                 // the pair no longer interacts: drop it
+  vec3<T> force1 = vec3<T>::Zero();   ///< N, on sphere 1 (sphere 2 gets -force1)
+  vec3<T> torque1 = vec3<T>::Zero();  ///< N m, on sphere 1
+  vec3<T> torque2 = vec3<T>::Zero();  ///< N m, on sphere 2
+  failure_mode broke = failure_mode::intact;  ///< set on the step a bond breaks
+  bool remove = false;                 ///< the pair no longer interacts: drop it
 };
 
 /// The linearised stiffness of a pair at its current state (for stability limits and linear
 /// solvers): normal, shear, bending and twisting.
 template <std::floating_point T>
 struct pair_stiffness {
-  T kn = 0;   // N/m
-  T ks = 0;   // N/m
-  T kr = 0;   // N m/rad
-  T ktw = 0;  // N m/rad
+  T kn = 0;   ///< N/m
+  T ks = 0;   ///< N/m
+  T kr = 0;   ///< N m/rad
+  T ktw = 0;  ///< N m/rad
 };
 
 /// A bond law: made from two materials, radii and the bond's two strengths (N); steps one bond

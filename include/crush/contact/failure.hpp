@@ -25,10 +25,10 @@ inline constexpr const char* to_string(failure_mode m) noexcept {
 /// tension = -Fn and shear = |Fs|; the same ratios as stresses for a parallel bond).
 template <std::floating_point T>
 struct bond_demand {
-  T tension;           // tensile demand; <= 0 when the bond is in compression
-  T tension_capacity;  // >= 0; 0 is a flaw
-  T shear;             // >= 0
-  T shear_capacity;    // >= 0 (YADE: max(0, a_s + Fn tan(phi)))
+  T tension;           ///< tensile demand; <= 0 when the bond is in compression
+  T tension_capacity;  ///< >= 0; 0 is a flaw
+  T shear;             ///< >= 0
+  T shear_capacity;    ///< >= 0 (YADE: max(0, a_s + Fn tan(phi)))
 };
 
 /// A failure criterion: `crit(demand)` gives failure_mode::intact, failure_mode::tension or failure_mode::shear.

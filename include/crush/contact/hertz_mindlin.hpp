@@ -20,7 +20,7 @@ struct hertz_mindlin {
   static constexpr const char* name = "hertz_mindlin";
 
   struct params_type {
-    T poisson_ratio = T(0.25);          // the elastic Poisson ratio (not YADE's ks/kn)
+    T poisson_ratio = T(0.25);          ///< the elastic Poisson ratio (not YADE's ks/kn)
     T tan_friction = std::tan(T(0.5));
 
     void validate() const {
@@ -30,9 +30,9 @@ struct hertz_mindlin {
     }
   };
   struct contact_type {
-    T e_star = 0;  // Pa, 1/E* = (1 - v1^2)/E1 + (1 - v2^2)/E2
-    T g_star = 0;  // Pa, 1/G* = 2(2 - v1)(1 + v1)/E1 + 2(2 - v2)(1 + v2)/E2
-    T r_star = 0;  // m, R1 R2 / (R1 + R2)
+    T e_star = 0;  ///< Pa, 1/E* = (1 - v1^2)/E1 + (1 - v2^2)/E2
+    T g_star = 0;  ///< Pa, 1/G* = 2(2 - v1)(1 + v1)/E1 + 2(2 - v2)(1 + v2)/E2
+    T r_star = 0;  ///< m, R1 R2 / (R1 + R2)
   };
   struct state_type {
     vec3<T> normal = vec3<T>::UnitZ();

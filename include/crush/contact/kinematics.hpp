@@ -16,11 +16,11 @@ namespace crush {
 /// compute it from small displacements, which keeps it accurate in float.
 template <std::floating_point T>
 struct pair_kinematics {
-  vec3<T> d;       // m, centre of sphere 2 minus centre of sphere 1
-  vec3<T> v1, v2;  // m/s
-  vec3<T> w1, w2;  // rad/s
-  T r1, r2;        // m
-  Eigen::Quaternion<T> q1 = Eigen::Quaternion<T>::Identity();  // orientations (laws with moments)
+  vec3<T> d;       ///< m, centre of sphere 2 minus centre of sphere 1
+  vec3<T> v1, v2;  ///< m/s
+  vec3<T> w1, w2;  ///< rad/s
+  T r1, r2;        ///< m
+  Eigen::Quaternion<T> q1 = Eigen::Quaternion<T>::Identity();  ///< orientations (laws with moments)
   Eigen::Quaternion<T> q2 = Eigen::Quaternion<T>::Identity();
 };
 
@@ -28,14 +28,14 @@ struct pair_kinematics {
 /// vectors into this step's tangent plane.
 template <std::floating_point T>
 struct pair_geometry {
-  vec3<T> normal;            // unit, from sphere 1 to sphere 2
-  T distance;                // m, centre distance
-  T overlap;                 // m, r1 + r2 - distance (YADE penetrationDepth; < 0 across a gap)
-  vec3<T> orthonormal_axis;  // old normal x new normal (YADE ScGeom::precompute)
-  vec3<T> twist_axis;        // dt/2 (n_old . (w1 + w2)) n_old
-  vec3<T> shear_increment;   // m, tangential relative displacement of 2 w.r.t. 1 over dt
-  T arm1, arm2;              // m, r - overlap/2: distance of each centre to the contact point
-  vec3<T> relative_velocity; // m/s, YADE's incident velocity v12 (before removing its normal part)
+  vec3<T> normal;            ///< unit, from sphere 1 to sphere 2
+  T distance;                ///< m, centre distance
+  T overlap;                 ///< m, r1 + r2 - distance (YADE penetrationDepth; < 0 across a gap)
+  vec3<T> orthonormal_axis;  ///< old normal x new normal (YADE ScGeom::precompute)
+  vec3<T> twist_axis;        ///< dt/2 (n_old . (w1 + w2)) n_old
+  vec3<T> shear_increment;   ///< m, tangential relative displacement of 2 w.r.t. 1 over dt
+  T arm1, arm2;              ///< m, r - overlap/2: distance of each centre to the contact point
+  vec3<T> relative_velocity; ///< m/s, YADE's incident velocity v12 (before removing its normal part)
 };
 
 /// |d|, written out so that every path (scalar laws, batched loops, bond creation) rounds it the

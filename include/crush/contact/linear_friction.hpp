@@ -20,13 +20,13 @@ struct linear_friction {
   static constexpr const char* name = "linear_friction";
 
   struct params_type {
-    T tan_friction = std::tan(T(0.5));  // tan of the interparticle friction angle
+    T tan_friction = std::tan(T(0.5));  ///< tan of the interparticle friction angle
 
     void validate() const { require_non_negative("contact tan(friction angle)", tan_friction); }
   };
   struct contact_type {
-    T kn = 0;  // N/m
-    T ks = 0;  // N/m
+    T kn = 0;  ///< N/m
+    T ks = 0;  ///< N/m
   };
   struct state_type {
     vec3<T> normal = vec3<T>::UnitZ();

@@ -14,10 +14,10 @@ namespace crush {
 /// Elastic and frictional properties of a DEM material, in YADE's conventions.
 template <std::floating_point T>
 struct material {
-  T young = T(100e6);           // Pa: YADE's "young", a contact modulus, not the bulk material's
-  T poisson = T(0.25);          // YADE's "poisson": the ratio ks/kn, not an elastic Poisson ratio
-  T density = T(2650);          // kg/m^3
-  T friction_angle = T(0.5);    // rad (YADE default 0.5 rad = 28.6 deg)
+  T young = T(100e6);           ///< Pa: YADE's "young", a contact modulus, not the bulk material's
+  T poisson = T(0.25);          ///< YADE's "poisson": the ratio ks/kn, not an elastic Poisson ratio
+  T density = T(2650);          ///< kg/m^3
+  T friction_angle = T(0.5);    ///< rad (YADE default 0.5 rad = 28.6 deg)
 
   void validate(const char* what = "material") const {
     require_positive(detail::cat(what, " Young's modulus"), young, "Pa");

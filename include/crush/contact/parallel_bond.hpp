@@ -21,14 +21,14 @@ namespace crush {
 template <std::floating_point T>
 struct parallel_bond {
   using value_type = T;
-  static constexpr bool has_moments = true;  // the beam carries bending and twisting moments
+  static constexpr bool has_moments = true;  ///< the beam carries bending and twisting moments
   static constexpr const char* name = "parallel_bond";
 
   struct params_type {
-    T radius_multiplier = T(1);   // lambda: bond radius / min(R1, R2)
-    T bond_young = T(0);          // Pa, E of the bond (kn_bar = E / (R1 + R2)); 0: the spheres' E
-    T stiffness_ratio = T(4);     // kn_bar / ks_bar (4: the same ks/kn = 0.25 as YADE's default)
-    T tan_friction = std::tan(T(0.5));  // of the parallel linear contact
+    T radius_multiplier = T(1);   ///< lambda: bond radius / min(R1, R2)
+    T bond_young = T(0);          ///< Pa, E of the bond (kn_bar = E / (R1 + R2)); 0: the spheres' E
+    T stiffness_ratio = T(4);     ///< kn_bar / ks_bar (4: the same ks/kn = 0.25 as YADE's default)
+    T tan_friction = std::tan(T(0.5));  ///< of the parallel linear contact
 
     void validate() const {
       require_positive("parallel bond radius multiplier", radius_multiplier);
@@ -39,20 +39,20 @@ struct parallel_bond {
   };
 
   struct bond_type {
-    T kn_bar = 0, ks_bar = 0;   // Pa/m, stiffness per unit area (P&C Eq. 8-9)
-    T area = 0, inertia = 0, polar = 0, radius = 0;  // m^2, m^4, m^4, m
-    T sigma_c = 0, tau_c = 0;   // Pa, tensile and shear strengths
-    T kn = 0, ks = 0;           // N/m, the parallel linear contact
+    T kn_bar = 0, ks_bar = 0;   ///< Pa/m, stiffness per unit area (P&C Eq. 8-9)
+    T area = 0, inertia = 0, polar = 0, radius = 0;  ///< m^2, m^4, m^4, m
+    T sigma_c = 0, tau_c = 0;   ///< Pa, tensile and shear strengths
+    T kn = 0, ks = 0;           ///< N/m, the parallel linear contact
   };
 
   struct state_type {
     vec3<T> normal = vec3<T>::UnitZ();
-    T overlap = 0;                             // m, last step's (for the normal increment)
-    T fn = 0;                                  // N, bond normal force (> 0 compression)
-    vec3<T> fs = vec3<T>::Zero();              // N, bond shear force
-    vec3<T> m_twist = vec3<T>::Zero();         // N m, along the normal
-    vec3<T> m_bend = vec3<T>::Zero();          // N m, in the tangent plane
-    vec3<T> contact_fs = vec3<T>::Zero();      // N, shear force of the parallel contact
+    T overlap = 0;                             ///< m, last step's (for the normal increment)
+    T fn = 0;                                  ///< N, bond normal force (> 0 compression)
+    vec3<T> fs = vec3<T>::Zero();              ///< N, bond shear force
+    vec3<T> m_twist = vec3<T>::Zero();         ///< N m, along the normal
+    vec3<T> m_bend = vec3<T>::Zero();          ///< N m, in the tangent plane
+    vec3<T> contact_fs = vec3<T>::Zero();      ///< N, shear force of the parallel contact
   };
 
   /// Strengths arrive as forces made by the YADE area rule (C min(R1,R2)^2); the parallel bond

@@ -33,10 +33,10 @@ struct yade_cohesive {
   static constexpr const char* name = Moments ? "yade_cohesive_moments" : "yade_cohesive";
 
   struct params_type {
-    T tan_friction = std::tan(T(0.5));       // tan of the friction angle (YADE default 0.5 rad)
-    bool cohesion_disables_friction = false;  // YADE default: friction adds to shear adhesion
-    T alpha_kr = T(2);                        // YADE alphaKr: kr = alpha_kr ks R1 R2
-    T alpha_ktw = T(2);                       // YADE alphaKtw: ktw = alpha_ktw ks R1 R2
+    T tan_friction = std::tan(T(0.5));       ///< tan of the friction angle (YADE default 0.5 rad)
+    bool cohesion_disables_friction = false;  ///< YADE default: friction adds to shear adhesion
+    T alpha_kr = T(2);                        ///< YADE alphaKr: kr = alpha_kr ks R1 R2
+    T alpha_ktw = T(2);                       ///< YADE alphaKtw: ktw = alpha_ktw ks R1 R2
     bond_reference reference = bond_reference::force_free;
 
     void validate() const {
@@ -48,19 +48,19 @@ struct yade_cohesive {
 
   /// Per-bond constants of one test.
   struct bond_type {
-    T kn = 0;                // N/m
-    T ks = 0;                // N/m
-    T normal_adhesion = 0;   // N, tensile strength (0: a flaw)
-    T shear_adhesion = 0;    // N, shear strength
-    T kr = 0;                // N m/rad (moments only)
-    T ktw = 0;               // N m/rad (moments only)
+    T kn = 0;                ///< N/m
+    T ks = 0;                ///< N/m
+    T normal_adhesion = 0;   ///< N, tensile strength (0: a flaw)
+    T shear_adhesion = 0;    ///< N, shear strength
+    T kr = 0;                ///< N m/rad (moments only)
+    T ktw = 0;               ///< N m/rad (moments only)
   };
 
   /// Per-bond history.
   struct state_type {
-    vec3<T> normal = vec3<T>::UnitZ();       // last step's unit normal
-    vec3<T> shear_force = vec3<T>::Zero();   // N
-    T unp = 0;                  // m, overlap of the force-free state (YADE CohFrictPhys::unp)
+    vec3<T> normal = vec3<T>::UnitZ();       ///< last step's unit normal
+    vec3<T> shear_force = vec3<T>::Zero();   ///< N
+    T unp = 0;                  ///< m, overlap of the force-free state (YADE CohFrictPhys::unp)
     bool cohesion_broken = false;
   };
 

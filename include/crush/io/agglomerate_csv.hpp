@@ -77,7 +77,7 @@ enum class bond_values { none, force, cohesion };
 template <std::floating_point T>
 struct bond_table {
   bond_values kind = bond_values::none;
-  std::vector<T> normal;  // N (force) or Pa (cohesion)
+  std::vector<T> normal;  ///< N (force) or Pa (cohesion)
   std::vector<T> shear;
 };
 

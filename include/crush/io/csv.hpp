@@ -23,11 +23,11 @@ namespace crush::io {
 struct csv_table {
   struct field {
     std::string text;
-    std::size_t line = 0;    // 1-based line of the file
-    std::size_t column = 0;  // 1-based character column where the field starts
+    std::size_t line = 0;    ///< 1-based line of the file
+    std::size_t column = 0;  ///< 1-based character column where the field starts
   };
-  std::string source;                  // file name (or "<stdin>") for messages
-  std::vector<std::string> header;     // empty when the file has no header row
+  std::string source;                  ///< file name (or "<stdin>") for messages
+  std::vector<std::string> header;     ///< empty when the file has no header row
   std::vector<std::vector<field>> rows;
 
   /// Index of the named header column; throws input_error listing the columns there are.

@@ -18,8 +18,8 @@ namespace crush::io {
 /// Optional per-test state drawn in the file. Empty vectors mean: every bond intact, fragments
 /// computed from the bonds.
 struct vtp_state {
-  std::vector<std::uint8_t> bond_intact;     // per bond: 1 intact, 0 broken
-  std::vector<std::uint32_t> fragment_id;    // per sub-sphere
+  std::vector<std::uint8_t> bond_intact;     ///< per bond: 1 intact, 0 broken
+  std::vector<std::uint32_t> fragment_id;    ///< per sub-sphere
 };
 
 /// Writes `a` as ASCII VTK XML PolyData. Point data: radius (m), fragment_id. Cell data (the

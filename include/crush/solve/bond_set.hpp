@@ -18,11 +18,11 @@ namespace crush {
 /// per sphere, contiguous), radius, and orientations when the law needs them.
 template <std::floating_point T>
 struct sphere_view {
-  const T* u = nullptr;  // m, 3 per sphere
-  const T* v = nullptr;  // m/s
-  const T* w = nullptr;  // rad/s; nullptr without rotations
+  const T* u = nullptr;  ///< m, 3 per sphere
+  const T* v = nullptr;  ///< m/s
+  const T* w = nullptr;  ///< rad/s; nullptr without rotations
   const T* radius = nullptr;
-  const Eigen::Quaternion<T>* q = nullptr;  // nullptr unless the law needs orientations
+  const Eigen::Quaternion<T>* q = nullptr;  ///< nullptr unless the law needs orientations
 };
 
 /// Where a bond set may add the forces and torques of bonds that did nothing special this step

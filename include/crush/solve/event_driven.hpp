@@ -61,17 +61,17 @@ enum class factor_update {
 /// Settings of the event-driven solver (the test's own settings are crush::test_options).
 template <std::floating_point T>
 struct event_options {
-  bool moments = false;                 // YADE's bending and twisting springs kr = ktw = alpha ks R1 R2
-  T alpha_kr = T(2);                    // YADE alphaKr
-  T alpha_ktw = T(2);                   // YADE alphaKtw
+  bool moments = false;                 ///< YADE's bending and twisting springs kr = ktw = alpha ks R1 R2
+  T alpha_kr = T(2);                    ///< YADE alphaKr
+  T alpha_ktw = T(2);                   ///< YADE alphaKtw
   broken_bond_rule broken = broken_bond_rule::removed;
   avalanche_rule avalanche = avalanche_rule::most_overloaded;
   factor_update update = factor_update::low_rank;
-  std::uint64_t refactor_every = 1000;  // low_rank: at most this many modifications per factor
-  T pivot_tolerance = T(0);             // 0: sqrt(u) (see sparse_ldlt and docs/event-driven.md)
-  T stiffness_tolerance = T(0);         // 0: sqrt(u); platen stiffness below it x kp is zero
-  bool throw_on_mechanism = false;      // throw crush::mechanism_error instead of stopping
-  T max_free_travel = T(0);             // m of platen travel at zero stiffness (seating); 0: min radius
+  std::uint64_t refactor_every = 1000;  ///< low_rank: at most this many modifications per factor
+  T pivot_tolerance = T(0);             ///< 0: sqrt(u) (see sparse_ldlt and docs/event-driven.md)
+  T stiffness_tolerance = T(0);         ///< 0: sqrt(u); platen stiffness below it x kp is zero
+  bool throw_on_mechanism = false;      ///< throw crush::mechanism_error instead of stopping
+  T max_free_travel = T(0);             ///< m of platen travel at zero stiffness (seating); 0: min radius
 
   void validate() const {
     require_non_negative("alpha_kr", alpha_kr);
@@ -86,21 +86,21 @@ struct event_options {
 
 /// What one event-driven test cost and met, beyond crush::test_result.
 struct event_stats {
-  std::uint64_t events = 0;           // load steps that ended at an event (a failure or a contact change)
+  std::uint64_t events = 0;           ///< load steps that ended at an event (a failure or a contact change)
   std::uint64_t breaks = 0;
-  std::uint64_t contact_changes = 0;  // platen contacts and compression springs joining or leaving
-  std::uint64_t settle_flips = 0;     // of which at a fixed displacement, after a break
-  std::uint64_t pair_changes = 0;     // of which compression springs
-  std::uint64_t settle_rounds = 0;    // Newton steps at fixed displacements
-  std::uint64_t solves = 0;           // linear solves (the state and its rate; the state alone in settling)
-  std::uint64_t factorizations = 0;   // numeric factorisations (the first one is the constructor's)
-  std::uint64_t rank1 = 0;            // rank-1 modifications of the factor
-  std::uint64_t residual_refactorizations = 0;  // of the factorisations: a residual check failed
-  std::uint64_t unpinned = 0;         // pinned unknowns brought back (no longer floppy)
-  std::uint64_t unpin_rounds = 0;     // residual checks mended by bringing pinned unknowns back
-  std::size_t pinned_max = 0;         // most unknowns pinned at once (null pivots: floppy modes)
+  std::uint64_t contact_changes = 0;  ///< platen contacts and compression springs joining or leaving
+  std::uint64_t settle_flips = 0;     ///< of which at a fixed displacement, after a break
+  std::uint64_t pair_changes = 0;     ///< of which compression springs
+  std::uint64_t settle_rounds = 0;    ///< Newton steps at fixed displacements
+  std::uint64_t solves = 0;           ///< linear solves (the state and its rate; the state alone in settling)
+  std::uint64_t factorizations = 0;   ///< numeric factorisations (the first one is the constructor's)
+  std::uint64_t rank1 = 0;            ///< rank-1 modifications of the factor
+  std::uint64_t residual_refactorizations = 0;  ///< of the factorisations: a residual check failed
+  std::uint64_t unpinned = 0;         ///< pinned unknowns brought back (no longer floppy)
+  std::uint64_t unpin_rounds = 0;     ///< residual checks mended by bringing pinned unknowns back
+  std::size_t pinned_max = 0;         ///< most unknowns pinned at once (null pivots: floppy modes)
   double factor_seconds = 0, update_seconds = 0, solve_seconds = 0, scan_seconds = 0;
-  std::string mechanism;              // what became floppy, when the test ended as a mechanism
+  std::string mechanism;              ///< what became floppy, when the test ended as a mechanism
 };
 
 /// The result of an event-driven test: the fixture's result and the solver's statistics.
@@ -113,10 +113,10 @@ struct event_result {
 /// The sub-spheres as observers see them (the shape of scene::particles() that recorders use).
 template <std::floating_point T>
 struct event_particles {
-  std::vector<vec3<T>> x0;        // m, reference positions
-  std::vector<vec3<T>> u;         // m, displacements
-  std::vector<vec3<T>> rotation;  // rad, small rotations
-  std::vector<T> radius;          // m
+  std::vector<vec3<T>> x0;        ///< m, reference positions
+  std::vector<vec3<T>> u;         ///< m, displacements
+  std::vector<vec3<T>> rotation;  ///< rad, small rotations
+  std::vector<T> radius;          ///< m
   std::size_t size() const noexcept { return x0.size(); }
   vec3<T> position(std::size_t s) const noexcept { return x0[s] + u[s]; }
   vec3<T> separation(std::size_t i, std::size_t j) const noexcept { return (x0[j] - x0[i]) + (u[j] - u[i]); }

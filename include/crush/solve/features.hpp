@@ -7,10 +7,10 @@ namespace crush {
 /// What a scene models. Used as a template argument (a structural type), so each combination is
 /// its own instantiation; only the combinations a program names are compiled.
 struct scene_features {
-  bool rotations = true;          // rotational degrees of freedom of the sub-spheres (YADE: always)
-  bool unbonded_contacts = true;  // detect and resolve sphere-sphere contacts that are not bonds
-  bool platen_friction = false;   // tangential springs and Coulomb friction at the platens
-  bool gravity = false;           // body force m g along -z
+  bool rotations = true;          ///< rotational degrees of freedom of the sub-spheres (YADE: always)
+  bool unbonded_contacts = true;  ///< detect and resolve sphere-sphere contacts that are not bonds
+  bool platen_friction = false;   ///< tangential springs and Coulomb friction at the platens
+  bool gravity = false;           ///< body force m g along -z
 
   friend constexpr bool operator==(const scene_features&, const scene_features&) = default;
 };

@@ -20,28 +20,28 @@ namespace crush {
 /// Settings of FIRE loading. Defaults: Bitzek et al.'s FIRE constants; increment and tolerance
 /// from the convergence study of docs/speed-accuracy.md.
 struct fire_options {
-  double increment_strain = 2e-5;   // platen increment per load step, as a fraction of d
-  double force_tolerance = 1e-3;    // equilibrium: max sphere residual <= tol x force scale
-  std::size_t n_min = 5;            // FIRE N_min
+  double increment_strain = 2e-5;   ///< platen increment per load step, as a fraction of d
+  double force_tolerance = 1e-3;    ///< equilibrium: max sphere residual <= tol x force scale
+  std::size_t n_min = 5;            ///< FIRE N_min
   double f_inc = 1.1;
   double f_dec = 0.5;
   double alpha_start = 0.1;
   double f_alpha = 0.99;
-  double dt_max_factor = 0.9;       // dt_max = this x the stability limit of undamped leapfrog
-  bool extrapolate = true;          // start each load step from the last step's displacement field
+  double dt_max_factor = 0.9;       ///< dt_max = this x the stability limit of undamped leapfrog
+  bool extrapolate = true;          ///< start each load step from the last step's displacement field
   // Avalanches: `dynamic` lets the bonds that break at an equilibrium release their load through
   // the explicit damped dynamics at fixed platen (leapfrog, Cundall damping, breakage on), as an
   // explicit run does in the limit of zero platen speed; `quasi_static` relaxes between breaks.
   bool dynamic_avalanche = false;
-  double avalanche_damping = 0.2;       // the explicit solver's damping, for the same dynamics
-  std::size_t avalanche_quiet_steps = 2000;  // dynamics end after this many steps without a break
+  double avalanche_damping = 0.2;       ///< the explicit solver's damping, for the same dynamics
+  std::size_t avalanche_quiet_steps = 2000;  ///< dynamics end after this many steps without a break
   std::size_t avalanche_max_steps = 2000000;
   // Per relaxation. A relaxation that does not converge in this many iterations is counted
   // (fire_counters::unconverged, reported in the result) and the load step goes on: once the grain
   // has fallen apart its pieces are mechanisms without an equilibrium, and the stop rule ends the
   // test soon after.
   std::size_t max_iterations = 20000;
-  std::size_t max_avalanche = 100000;   // relaxations at one displacement
+  std::size_t max_avalanche = 100000;   ///< relaxations at one displacement
 
   void validate() const {
     require_positive("FIRE increment (strain)", increment_strain);
@@ -61,9 +61,9 @@ struct fire_options {
 struct fire_counters {
   std::uint64_t load_steps = 0;
   std::uint64_t relaxations = 0;
-  std::uint64_t iterations = 0;       // force evaluations (FIRE and dynamic steps)
-  std::uint64_t dynamic_steps = 0;    // of them, explicit steps of dynamic avalanches
-  std::uint64_t unconverged = 0;      // relaxations stopped at max_iterations
+  std::uint64_t iterations = 0;       ///< force evaluations (FIRE and dynamic steps)
+  std::uint64_t dynamic_steps = 0;    ///< of them, explicit steps of dynamic avalanches
+  std::uint64_t unconverged = 0;      ///< relaxations stopped at max_iterations
 };
 
 /// The FIRE quasi-static solver, a policy of diametral_test (it is "quasi-static": the fixture

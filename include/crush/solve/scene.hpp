@@ -52,22 +52,22 @@ constexpr bool needs_orientation() {
 /// One bond that broke: which, when, how and where.
 template <std::floating_point T>
 struct break_event {
-  std::uint32_t bond = 0;  // index into agglomerate::bonds
+  std::uint32_t bond = 0;  ///< index into agglomerate::bonds
   std::uint64_t step = 0;
   failure_mode mode = failure_mode::intact;
-  vec3<T> position = vec3<T>::Zero();  // m, midpoint of the two centres
+  vec3<T> position = vec3<T>::Zero();  ///< m, midpoint of the two centres
 };
 
 /// Physical parameters of a scene.
 template <std::floating_point T, class Bond, class Contact>
 struct scene_parameters {
-  material<T> spheres{};                    // sub-sphere material
-  T platen_young = T(1e12);                 // Pa; +inf for perfectly rigid platens
-  T platen_friction_angle = T(0);           // rad; used when platen_friction is on
-  typename Bond::params_type bond{};     // bond law parameters
-  typename Contact::params_type contact{};  // unbonded contact law parameters
-  vec3<T> gravity{T(0), T(0), T(-9.81)};    // m/s^2; used when gravity is on
-  T verlet_skin = T(0.3);                   // fraction of the smallest radius
+  material<T> spheres{};                    ///< sub-sphere material
+  T platen_young = T(1e12);                 ///< Pa; +inf for perfectly rigid platens
+  T platen_friction_angle = T(0);           ///< rad; used when platen_friction is on
+  typename Bond::params_type bond{};     ///< bond law parameters
+  typename Contact::params_type contact{};  ///< unbonded contact law parameters
+  vec3<T> gravity{T(0), T(0), T(-9.81)};    ///< m/s^2; used when gravity is on
+  T verlet_skin = T(0.3);                   ///< fraction of the smallest radius
 
   void validate() const {
     spheres.validate("sub-sphere material");
@@ -92,17 +92,17 @@ struct particle_state {
   template <class V>
   using if_rot = std::conditional_t<Rotations, V, detail::absent>;
 
-  std::vector<vec3<T>> x0;   // m, reference positions (the agglomerate's)
-  std::vector<vec3<T>> u;    // m, displacements from x0
-  std::vector<vec3<T>> v;    // m/s
-  std::vector<vec3<T>> f;    // N
-  std::vector<T> radius;     // m
-  std::vector<T> mass;       // kg
-  std::vector<T> inv_mass;   // 1/kg
-  [[no_unique_address]] if_rot<std::vector<vec3<T>>> w;        // rad/s
-  [[no_unique_address]] if_rot<std::vector<vec3<T>>> torque;   // N m
-  [[no_unique_address]] if_rot<std::vector<T>> inertia;        // kg m^2
-  [[no_unique_address]] if_rot<std::vector<T>> inv_inertia;    // 1/(kg m^2)
+  std::vector<vec3<T>> x0;   ///< m, reference positions (the agglomerate's)
+  std::vector<vec3<T>> u;    ///< m, displacements from x0
+  std::vector<vec3<T>> v;    ///< m/s
+  std::vector<vec3<T>> f;    ///< N
+  std::vector<T> radius;     ///< m
+  std::vector<T> mass;       ///< kg
+  std::vector<T> inv_mass;   ///< 1/kg
+  [[no_unique_address]] if_rot<std::vector<vec3<T>>> w;        ///< rad/s
+  [[no_unique_address]] if_rot<std::vector<vec3<T>>> torque;   ///< N m
+  [[no_unique_address]] if_rot<std::vector<T>> inertia;        ///< kg m^2
+  [[no_unique_address]] if_rot<std::vector<T>> inv_inertia;    ///< 1/(kg m^2)
   [[no_unique_address]] std::conditional_t<Orientations, std::vector<Eigen::Quaternion<T>>, detail::absent> q;
 
   std::size_t size() const noexcept { return x0.size(); }

@@ -26,7 +26,7 @@ namespace crush::stats {
 /// Bootstrap bounds, with the bootstrap estimate of the unbiasing factor b(n) = 1/E*[m*/m].
 template <std::floating_point T>
 struct bootstrap_bounds_result : weibull_bounds<T> {
-  T bias_factor = T(0);      // 1 / mean of m*/m over the resamples: b(n) for this estimator
+  T bias_factor = T(0);      ///< 1 / mean of m*/m over the resamples: b(n) for this estimator
   std::size_t resamples = 0;
   std::uint64_t seed = 0;
 };
@@ -34,10 +34,10 @@ struct bootstrap_bounds_result : weibull_bounds<T> {
 /// Bootstrap p-values of the fit-quality statistics, parameters re-estimated on every resample.
 template <std::floating_point T>
 struct bootstrap_p_values_result {
-  T anderson_darling = T(0);     // A^2 of the data
-  T ks_statistic = T(0);         // D of the data
-  T anderson_darling_p = T(0);   // (1 + #{A*^2 >= A^2}) / (B + 1)
-  T ks_p = T(0);                 // (1 + #{D* >= D}) / (B + 1)
+  T anderson_darling = T(0);     ///< A^2 of the data
+  T ks_statistic = T(0);         ///< D of the data
+  T anderson_darling_p = T(0);   ///< (1 + #{A*^2 >= A^2}) / (B + 1)
+  T ks_p = T(0);                 ///< (1 + #{D* >= D}) / (B + 1)
   std::size_t resamples = 0;
   std::uint64_t seed = 0;
 };

@@ -32,7 +32,7 @@ template <std::floating_point T>
 struct weibull_bounds {
   T level = T(0.9);
   T m_low = T(0), m_high = T(0);
-  T sigma0_low = T(0), sigma0_high = T(0);  // unit of the data
+  T sigma0_low = T(0), sigma0_high = T(0);  ///< unit of the data
   bounds_method method = bounds_method::pivotal;
 };
 
@@ -43,10 +43,10 @@ template <std::floating_point T>
 struct pivotal_factors {
   std::size_t n = 0;
   T level = T(0);
-  T b = T(0);  // 0 where it is not tabulated (n < 5: E[m_hat] is infinite for n = 2)
+  T b = T(0);  ///< 0 where it is not tabulated (n < 5: E[m_hat] is infinite for n = 2)
   T q_low = T(0), q_high = T(0);
   T t_low = T(0), t_high = T(0);
-  bool tabulated = true;  // false: n beyond the table, from the fitted asymptotic formulas
+  bool tabulated = true;  ///< false: n beyond the table, from the fitted asymptotic formulas
 };
 
 /// The confidence levels the tables support.
@@ -163,9 +163,9 @@ weibull_bounds<T> confidence_bounds(const weibull_fit<T>& f, T level = T(0.9)) {
 /// The covariance of (m_hat, ln sigma0_hat) from the observed information of a (censored) sample.
 template <std::floating_point T>
 struct weibull_covariance {
-  T var_m = T(0);          // Var(m_hat)
-  T var_log_sigma0 = T(0); // Var(ln sigma0_hat)
-  T cov = T(0);            // Cov(m_hat, ln sigma0_hat)
+  T var_m = T(0);          ///< Var(m_hat)
+  T var_log_sigma0 = T(0); ///< Var(ln sigma0_hat)
+  T cov = T(0);            ///< Cov(m_hat, ln sigma0_hat)
 };
 
 /// Inverse of the observed information at (m, theta = ln sigma0), for a sample with optional

@@ -22,15 +22,15 @@ template <std::floating_point T>
 struct running_point {
   std::size_t n = 0;
   weibull_fit<T> fit;
-  weibull_bounds<T> bounds;  // pivotal, at the running fit's level
-  T m_unbiased = std::numeric_limits<T>::quiet_NaN();  // b(n) m_hat; NaN for n < 5 (not tabulated)
+  weibull_bounds<T> bounds;  ///< pivotal, at the running fit's level
+  T m_unbiased = std::numeric_limits<T>::quiet_NaN();  ///< b(n) m_hat; NaN for n < 5 (not tabulated)
 };
 
 /// Running fits and the stabilisation point.
 template <std::floating_point T>
 struct running_fit_result {
   T level = T(0.9);
-  std::vector<running_point<T>> points;  // n = every, 2 every, ..., and the full sample
+  std::vector<running_point<T>> points;  ///< n = every, 2 every, ..., and the full sample
   /// The stabilisation rule: the smallest checkpoint n* such that at n* and at every later
   /// checkpoint both running estimates, m_hat(n) and sigma0_hat(n), lie inside the final
   /// (all-tests) confidence bounds. From n* on, no estimate is distinguishable from the final one

@@ -22,8 +22,8 @@ namespace crush::stats {
 /// (too large; Lilliefors 1967): for a test of the Weibull hypothesis use bootstrap_p_values.
 template <std::floating_point T>
 struct ks_result {
-  T statistic = T(0);  // D = max(D+, D-)
-  T p_value = T(1);    // P(D_n >= D) for a fully specified F
+  T statistic = T(0);  ///< D = max(D+, D-)
+  T p_value = T(1);    ///< P(D_n >= D) for a fully specified F
 };
 
 namespace detail {

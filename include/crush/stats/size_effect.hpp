@@ -26,21 +26,21 @@ namespace crush::stats {
 /// The fit of the values of one diameter.
 template <std::floating_point T>
 struct size_group {
-  T diameter = T(0);            // unit of the input diameters (m)
+  T diameter = T(0);            ///< unit of the input diameters (m)
   std::size_t n = 0;
-  weibull_fit<T> fit;           // m and sigma0* of this size alone
-  weibull_bounds<T> bounds;     // pivotal for complete samples, Wald with censoring
-  T log_sigma0_se = T(0);       // standard error of ln sigma0* (observed information)
+  weibull_fit<T> fit;           ///< m and sigma0* of this size alone
+  weibull_bounds<T> bounds;     ///< pivotal for complete samples, Wald with censoring
+  T log_sigma0_se = T(0);       ///< standard error of ln sigma0* (observed information)
 };
 
 /// The size-effect analysis of strengths measured at several diameters.
 template <std::floating_point T>
 struct size_effect_fit {
   T level = T(0.9);
-  T d0 = T(0);                       // reference diameter of the joint fit
-  weibull_fit<T> joint;              // m and sigma0 at d0 of the paper's Eq. 2 (weights (d/d0)^3)
-  weibull_bounds<T> joint_bounds;    // Wald, observed information of the weighted likelihood
-  std::vector<size_group<T>> per_size;  // ascending diameter
+  T d0 = T(0);                       ///< reference diameter of the joint fit
+  weibull_fit<T> joint;              ///< m and sigma0 at d0 of the paper's Eq. 2 (weights (d/d0)^3)
+  weibull_bounds<T> joint_bounds;    ///< Wald, observed information of the weighted likelihood
+  std::vector<size_group<T>> per_size;  ///< ascending diameter
   // Weighted least squares of ln sigma0* on ln d, weights 1/se(ln sigma0*)^2:
   T slope = T(0), slope_se = T(0), slope_low = T(0), slope_high = T(0);
   // Eq. 2 predicts slope = -3/m; from the joint fit and its bounds:

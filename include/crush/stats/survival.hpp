@@ -19,14 +19,14 @@ namespace crush::stats {
 /// One row of the survival table, in ascending order of strength.
 template <std::floating_point T>
 struct survival_point {
-  T strength = T(0);           // unit of the data
-  std::size_t index = 0;       // position of the value in the input
-  bool censored = false;       // censored values have no empirical probability (NaN)
-  T rank = T(0);               // i, or Johnson's adjusted rank with censoring (NaN if censored)
-  T empirical_survival = T(0); // 1 - F(rank) at the chosen plotting position
-  T fitted_survival = T(0);    // exp(-(x/sigma0)^m)
-  T weibull_x = T(0);          // ln(strength): abscissa of the Weibull plot
-  T weibull_y = T(0);          // ln(-ln(empirical survival)): ordinate of the Weibull plot
+  T strength = T(0);           ///< unit of the data
+  std::size_t index = 0;       ///< position of the value in the input
+  bool censored = false;       ///< censored values have no empirical probability (NaN)
+  T rank = T(0);               ///< i, or Johnson's adjusted rank with censoring (NaN if censored)
+  T empirical_survival = T(0); ///< 1 - F(rank) at the chosen plotting position
+  T fitted_survival = T(0);    ///< exp(-(x/sigma0)^m)
+  T weibull_x = T(0);          ///< ln(strength): abscissa of the Weibull plot
+  T weibull_y = T(0);          ///< ln(-ln(empirical survival)): ordinate of the Weibull plot
 };
 
 /// The survival table of x (with optional censoring flags) under `fit`.

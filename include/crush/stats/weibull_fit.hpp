@@ -47,11 +47,11 @@ inline constexpr std::string_view name(regression_direction v) noexcept {
 template <std::floating_point T>
 struct weibull_fit {
   using value_type = T;
-  std::size_t n = 0;         // number of values, censored ones included
-  std::size_t failures = 0;  // r: values that are failures (not censored)
-  T m = T(0);                // Weibull modulus
-  T sigma0 = T(0);           // characteristic strength: 1/e = 37 % survive it (unit of the data)
-  T log_likelihood = T(0);   // at (m, sigma0); density in 1/(unit of the data)
+  std::size_t n = 0;         ///< number of values, censored ones included
+  std::size_t failures = 0;  ///< r: values that are failures (not censored)
+  T m = T(0);                ///< Weibull modulus
+  T sigma0 = T(0);           ///< characteristic strength: 1/e = 37 % survive it (unit of the data)
+  T log_likelihood = T(0);   ///< at (m, sigma0); density in 1/(unit of the data)
   fit_method method = fit_method::maximum_likelihood;
   // Least squares only (NaN / defaults for maximum likelihood):
   T r_squared = std::numeric_limits<T>::quiet_NaN();

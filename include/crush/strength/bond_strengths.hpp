@@ -16,8 +16,8 @@ namespace crush {
 /// agglomerate::bonds. A zero is a flaw: that bond breaks at the first tension (or shear).
 template <std::floating_point T>
 struct bond_strengths {
-  std::vector<T> normal;  // N: tensile force at which the bond breaks (YADE normalAdhesion)
-  std::vector<T> shear;   // N: shear force at which the bond breaks (YADE shearAdhesion)
+  std::vector<T> normal;  ///< N: tensile force at which the bond breaks (YADE normalAdhesion)
+  std::vector<T> shear;   ///< N: shear force at which the bond breaks (YADE shearAdhesion)
 
   std::size_t size() const noexcept { return normal.size(); }
 

@@ -50,8 +50,8 @@ T std_normal_isf(T q) {
 template <std::floating_point T>
 struct rectified_normal {
   using value_type = T;
-  T mu;     // mean of the parent normal (Pa or N), not the mean of this law
-  T sigma;  // standard deviation of the parent normal, > 0
+  T mu;     ///< mean of the parent normal (Pa or N), not the mean of this law
+  T sigma;  ///< standard deviation of the parent normal, > 0
 
   rectified_normal(T mean_of_parent, T sd_of_parent) : mu(mean_of_parent), sigma(sd_of_parent) {
     require_finite("rectified normal mean", mu);
@@ -94,9 +94,9 @@ T flaw_probability(const rectified_normal<T>& d) {
 template <std::floating_point T>
 struct truncated_normal {
   using value_type = T;
-  T mu;     // mean of the parent normal
-  T sigma;  // standard deviation of the parent normal, > 0
-  T lower;  // lower bound (0 for strengths)
+  T mu;     ///< mean of the parent normal
+  T sigma;  ///< standard deviation of the parent normal, > 0
+  T lower;  ///< lower bound (0 for strengths)
 
   truncated_normal(T mean_of_parent, T sd_of_parent, T lower_bound = T(0))
       : mu(mean_of_parent), sigma(sd_of_parent), lower(lower_bound) {
@@ -143,8 +143,8 @@ T variance(const truncated_normal<T>& d) {
 template <std::floating_point T>
 struct weibull {
   using value_type = T;
-  T shape;  // m > 0
-  T scale;  // lambda > 0
+  T shape;  ///< m > 0
+  T scale;  ///< lambda > 0
 
   weibull(T shape_m, T scale_lambda) : shape(shape_m), scale(scale_lambda) {
     require_positive("Weibull shape", shape);
@@ -225,8 +225,8 @@ T variance(const constant<T>&) { return T(0); }
 template <std::floating_point T>
 struct lognormal {
   using value_type = T;
-  T mu;     // mean of ln X
-  T sigma;  // standard deviation of ln X, > 0
+  T mu;     ///< mean of ln X
+  T sigma;  ///< standard deviation of ln X, > 0
 
   lognormal(T mean_log, T sd_log) : mu(mean_log), sigma(sd_log) {
     require_finite("lognormal log-mean", mu);

@@ -18,11 +18,13 @@ struct yade_area {  // YADE: min(R1, R2)^2, no pi (DESIGN.md section 3)
   template <std::floating_point T>
   T operator()(T r1, T r2) const noexcept { return yade_bond_area(r1, r2); }
 };
-struct disc_area {  // the cross-section of a parallel bond of radius min(R1, R2) (Potyondy & Cundall 2004)
+/// The cross-section of a parallel bond of radius min(R1, R2) (Potyondy & Cundall 2004).
+struct disc_area {
   template <std::floating_point T>
   T operator()(T r1, T r2) const noexcept { return std::numbers::pi_v<T> * yade_bond_area(r1, r2); }
 };
-struct force_units {  // the distributions are already forces (N)
+/// The distributions are already forces (N).
+struct force_units {
   template <std::floating_point T>
   T operator()(T, T) const noexcept { return T(1); }
 };
