@@ -1,15 +1,13 @@
 // 06_custom_contact_law: write your own bond law and failure criterion and run them in the
 // same diametral-test fixture, unchanged.
 //
-// Usage: example_06_custom_contact_law
-// Prints the peak force and the breaks of one test of the 60-sub-sphere grain, with the same bond
-// strengths, under each combination {YADE's law, ours} x {tension-or-shear, our criterion}.
-//
+// Usage: example_06_custom_contact_law. Prints the peak force and the breaks of one test of the
+// 60-sub-sphere grain, same bond strengths, under {YADE's law, ours} x {tension-or-shear, ours}.
 // A bond law satisfies crush::BondLaw (crush/contact/concepts.hpp): value_type, params_type,
 // bond_type (per-bond constants), state_type (per-bond history) and six static functions.
 // A failure criterion satisfies crush::FailureCriterion (crush/contact/failure.hpp): it maps a
-// crush::bond_demand (tension, shear and their capacities) to failure_mode::intact/tension/shear.
-// docs/contact-laws.md walks through this file.
+// crush::bond_demand (tension, shear, their capacities) to a failure_mode. docs/contact-laws.md
+// walks through this file.
 #include <crush/agglomerate/orientation.hpp>
 #include <crush/contact/concepts.hpp>
 #include <crush/contact/failure.hpp>
@@ -43,10 +41,8 @@ struct brittle_bond {
     T shear_ratio = T(0.25);  // ks / kn
     void validate() const { crush::require_non_negative("brittle bond shear ratio", shear_ratio); }
   };
-  struct bond_type {
-    T kn = 0, ks = 0;         // N/m
-    T normal_adhesion = 0;    // N: the names the scene looks for (tension capacity)
-    T shear_adhesion = 0;     // N: (shear capacity)
+  struct bond_type {                          // kn, ks in N/m; the adhesions (capacities) in N
+    T kn = 0, ks = 0, normal_adhesion = 0, shear_adhesion = 0;  // the names the scene looks for
   };
   struct state_type {
     crush::vec3<T> normal = crush::vec3<T>::UnitZ();
@@ -60,11 +56,8 @@ struct brittle_bond {
     return {kn, p.shear_ratio * kn, normal_strength, shear_strength};
   }
   static state_type make_state(const crush::pair_kinematics<T>& k, const params_type&) noexcept {
-    state_type s;
     const T dist = crush::pair_distance(k.d);
-    s.normal = k.d / dist;
-    s.reference_overlap = k.r1 + k.r2 - dist;
-    return s;
+    return {k.d / dist, crush::vec3<T>::Zero(), k.r1 + k.r2 - dist};
   }
   template <class Criterion>
   static crush::pair_response<T> step(const params_type&, bond_type& b, state_type& s,
@@ -104,8 +97,7 @@ struct elliptic {
   template <std::floating_point T>
   crush::failure_mode operator()(const crush::bond_demand<T>& d) const noexcept {
     auto ratio = [](T demand, T capacity) {
-      if (demand <= T(0)) return T(0);
-      return capacity > T(0) ? demand / capacity : std::numeric_limits<T>::infinity();
+      return demand <= T(0) ? T(0) : capacity > T(0) ? demand / capacity : std::numeric_limits<T>::infinity();
     };
     const T rt = ratio(d.tension, d.tension_capacity), rs = ratio(d.shear, d.shear_capacity);
     if (rt * rt + rs * rs < T(1)) return crush::failure_mode::intact;
@@ -117,7 +109,6 @@ struct elliptic {
 
 static_assert(crush::BondLaw<my::brittle_bond<double>>);
 static_assert(crush::FailureCriterion<my::elliptic, double>);
-
 using T = double;
 
 // The same fixture for any law and criterion: only the scene's template arguments change.
@@ -146,10 +137,9 @@ int main() try {
   const crush::rectified_normal<T> law_pa(T(500e3), T(700e3));
   const crush::bond_strengths<T> strengths = crush::sample_bond_strengths(grain, law_pa, law_pa, engine);
 
-  // For reference, YADE's law with bending and twisting moments: without moments (the four lines
-  // after it) the network left after the flaws break is a mechanism and carries far less
-  // (docs/engine.md). A law of your own gets moments as yade_cohesive<T, true> does: a state with
-  // the orientations, needs_orientation = true, and the moment terms in step().
+  // For reference, YADE's law with moments: without them (the four lines after it) the network left
+  // after the flaws break is a mechanism and carries far less (docs/engine.md). A law of your own
+  // gets moments as yade_cohesive<T, true> does (orientations in the state, needs_orientation).
   run_one<crush::yade_cohesive<T, true>, crush::tension_or_shear>(grain, strengths);
   const auto a = run_one<crush::yade_cohesive<T>, crush::tension_or_shear>(grain, strengths);
   const auto b = run_one<crush::yade_cohesive<T>, my::elliptic>(grain, strengths);
@@ -158,8 +148,7 @@ int main() try {
 
   // The elliptic rule breaks a bond whenever tension-or-shear does (each of its terms alone
   // reaches 1 there) and sometimes earlier; both laws carried a load.
-  const bool ok = a.peak_force > 0 && b.peak_force > 0 && c.peak_force > 0 && d.peak_force > 0;
-  return ok ? 0 : 1;
+  return a.peak_force > 0 && b.peak_force > 0 && c.peak_force > 0 && d.peak_force > 0 ? 0 : 1;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "06_custom_contact_law: %s\n", e.what());
   return 1;

@@ -26,6 +26,7 @@ namespace crush {
 /// A test of a campaign failed (it threw); the message names the test and the cause.
 class campaign_error : public error {
  public:
+  /// `what` is the whole message; `index` the failed test, or nullopt for a failure outside a test.
   campaign_error(const std::string& what, std::optional<std::uint64_t> index) : error(what), index_(index) {}
   /// The test that failed, if the failure belongs to one.
   std::optional<std::uint64_t> index() const noexcept { return index_; }

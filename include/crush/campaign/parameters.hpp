@@ -25,11 +25,12 @@ namespace crush {
 /// the parameter and both values.
 class campaign_mismatch : public invalid_argument {
  public:
+  /// `what` is the whole message; `key`, `stored` and `given` the parameter and its two value texts.
   campaign_mismatch(const std::string& what, std::string key, std::string stored, std::string given)
       : invalid_argument(what), key_(std::move(key)), stored_(std::move(stored)), given_(std::move(given)) {}
-  const std::string& key() const noexcept { return key_; }
-  const std::string& stored() const noexcept { return stored_; }  // "(absent)" when not stored
-  const std::string& given() const noexcept { return given_; }    // "(absent)" when not given
+  const std::string& key() const noexcept { return key_; }        ///< name of the parameter that differs
+  const std::string& stored() const noexcept { return stored_; }  ///< stored text, "(absent)" when not stored
+  const std::string& given() const noexcept { return given_; }    ///< given text, "(absent)" when not given
 
  private:
   std::string key_, stored_, given_;
@@ -39,8 +40,11 @@ class campaign_mismatch : public invalid_argument {
 /// its exact text: two parameter lists are the same campaign when every key has the same text.
 class campaign_parameters {
  public:
+  /// A JSON value: its kind and its exact text (internal JSON type, public for set_value and find).
   using value = detail::json_value;
 
+  /// Sets `key` (replacing its value in place, or appending it) to a boolean, a number (a non-finite
+  /// one as the string "nan", "inf" or "-inf"), or anything else converted to a string.
   template <class V>
   void set(const std::string& key, const V& v) {
     if constexpr (std::is_same_v<V, bool>)
@@ -53,6 +57,7 @@ class campaign_parameters {
   /// Sets a value that was read from a file as is.
   void set_value(const std::string& key, value v) { put(key, std::move(v)); }
 
+  /// The value of `key`, or nullptr if it is not there.
   const value* find(std::string_view key) const {
     for (const auto& [k, v] : items_)
       if (k == key) return &v;
@@ -63,8 +68,9 @@ class campaign_parameters {
     const value* v = find(key);
     return v ? v->text : std::string("(absent)");
   }
+  /// The (key, value) pairs, in the order the keys were first set.
   const std::vector<std::pair<std::string, value>>& items() const noexcept { return items_; }
-  std::size_t size() const noexcept { return items_.size(); }
+  std::size_t size() const noexcept { return items_.size(); }  ///< the number of keys
 
   /// A JSON object of the parameters, in their order.
   value to_json() const {

@@ -16,8 +16,8 @@ namespace crush {
 /// Normal and shear strengths from two laws (a plain StrengthDistribution serves both).
 template <StrengthDistribution N, StrengthDistribution S = N>
 struct strength_pair {
-  N normal;
-  S shear;
+  N normal;  ///< law of the normal (tensile) cohesion of a bond, Pa
+  S shear;   ///< law of the shear cohesion of a bond, Pa
 };
 
 /// Fills `out` with one sample of bond strengths (N) for `grain` from `model`, drawing from

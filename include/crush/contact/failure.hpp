@@ -13,6 +13,7 @@ namespace crush {
 /// How a bond ended: still intact, broken in tension, broken in shear.
 enum class failure_mode : std::uint8_t { intact = 0, tension = 1, shear = 2 };
 
+/// "intact", "tension" or "shear".
 inline constexpr const char* to_string(failure_mode m) noexcept {
   switch (m) {
     case failure_mode::tension: return "tension";
@@ -56,7 +57,8 @@ constexpr bool holds_below_capacity(const C& c) {
 /// YADE's rule: a bond breaks when tension exceeds its capacity, or else when shear does.
 /// Tension is checked first (as YADE does before updating the shear force).
 struct tension_or_shear {
-  static constexpr bool holds_below_capacity = true;
+  static constexpr bool holds_below_capacity = true;  ///< never breaks a bond below both capacities
+  /// failure_mode::tension if tension > tension_capacity, else shear if shear > shear_capacity.
   template <std::floating_point T>
   constexpr failure_mode operator()(const bond_demand<T>& d) const noexcept {
     if (d.tension > d.tension_capacity) return failure_mode::tension;  // YADE: -Fn > normalAdhesion
@@ -68,7 +70,9 @@ struct tension_or_shear {
 /// The paper's wording: "contacts fall apart when both the tangential and normal adhesion are
 /// exceeded". The reported mode is the one with the larger demand-to-capacity ratio.
 struct tension_and_shear {
-  static constexpr bool holds_below_capacity = true;
+  static constexpr bool holds_below_capacity = true;  ///< never breaks a bond below both capacities
+  /// Intact unless both demands exceed their capacities; then the mode of the larger ratio
+  /// (tension on a tie).
   template <std::floating_point T>
   constexpr failure_mode operator()(const bond_demand<T>& d) const noexcept {
     if (!(d.tension > d.tension_capacity && d.shear > d.shear_capacity)) return failure_mode::intact;
@@ -81,6 +85,8 @@ struct tension_and_shear {
 /// LAMMPS BPM's linear interaction: breaks when max(tension,0)/tc + shear/sc >= 1. A zero
 /// capacity makes its term infinite as soon as its demand is positive (a flaw).
 struct linear_interaction_sum {
+  /// Intact unless max(tension,0)/tension_capacity + shear/shear_capacity >= 1; then the mode of
+  /// the larger term (tension on a tie).
   template <std::floating_point T>
   constexpr failure_mode operator()(const bond_demand<T>& d) const noexcept {
     const T t = d.tension > T(0) ? d.tension : T(0);
@@ -95,6 +101,7 @@ struct linear_interaction_sum {
 /// The shipped criteria by name, for programs that choose one at run time.
 enum class failure_rule : std::uint8_t { tension_or_shear, tension_and_shear, linear_interaction_sum };
 
+/// "tension-or-shear", "tension-and-shear" or "linear-sum".
 inline constexpr const char* to_string(failure_rule r) noexcept {
   switch (r) {
     case failure_rule::tension_and_shear: return "tension-and-shear";
@@ -106,8 +113,10 @@ inline constexpr const char* to_string(failure_rule r) noexcept {
 /// One of the shipped criteria, chosen at run time (one instantiation instead of three; the
 /// switch is on the rare path only, where a demand exceeds a capacity).
 struct selectable_criterion {
-  failure_rule rule = failure_rule::tension_or_shear;
+  failure_rule rule = failure_rule::tension_or_shear;  ///< the criterion applied
+  /// True unless the rule is linear_interaction_sum, which can break a bond below both capacities.
   constexpr bool holds_below_capacity() const noexcept { return rule != failure_rule::linear_interaction_sum; }
+  /// The verdict of the criterion named by `rule`.
   template <std::floating_point T>
   constexpr failure_mode operator()(const bond_demand<T>& d) const noexcept {
     switch (rule) {
@@ -120,7 +129,8 @@ struct selectable_criterion {
 
 /// A criterion under which no bond ever breaks (elastic checks, stiffness measurements).
 struct unbreakable {
-  static constexpr bool holds_below_capacity = true;
+  static constexpr bool holds_below_capacity = true;  ///< never breaks a bond below both capacities
+  /// Always failure_mode::intact.
   template <std::floating_point T>
   constexpr failure_mode operator()(const bond_demand<T>&) const noexcept {
     return failure_mode::intact;

@@ -14,23 +14,29 @@
 
 namespace crush {
 
+/// Linear frictional contact law of unbonded spheres (a ContactLaw), YADE's FrictPhys with
+/// Law2_ScGeom_FrictPhys_CundallStrack: Fn = kn overlap, shear spring capped by Coulomb friction.
 template <std::floating_point T>
 struct linear_friction {
-  using value_type = T;
-  static constexpr const char* name = "linear_friction";
+  using value_type = T;  ///< the floating-point type of the law
+  static constexpr const char* name = "linear_friction";  ///< the law's identifier, for printing
 
+  /// Parameters shared by all contacts.
   struct params_type {
     T tan_friction = std::tan(T(0.5));  ///< tan of the interparticle friction angle
 
+    /// Throws invalid_argument unless tan_friction is finite and >= 0.
     void validate() const { require_non_negative("contact tan(friction angle)", tan_friction); }
   };
+  /// Per-contact constants.
   struct contact_type {
     T kn = 0;  ///< N/m
     T ks = 0;  ///< N/m
   };
+  /// Per-contact history.
   struct state_type {
-    vec3<T> normal = vec3<T>::UnitZ();
-    vec3<T> shear_force = vec3<T>::Zero();
+    vec3<T> normal = vec3<T>::UnitZ();      ///< last step's unit normal, from sphere 1 to sphere 2
+    vec3<T> shear_force = vec3<T>::Zero();  ///< N, tangential force on sphere 2 (sphere 1 gets minus it)
   };
 
   /// YADE Ip2_FrictMat_FrictMat_FrictPhys: the same harmonic-mean stiffnesses as a bond.
@@ -40,12 +46,14 @@ struct linear_friction {
             yade_shear_stiffness(m1.young, r1, m1.poisson, m2.young, r2, m2.poisson)};
   }
 
+  /// The history of a new contact: normal along the current separation, no shear force.
   static state_type make_state(const pair_kinematics<T>& k) noexcept {
     state_type s;
     s.normal = k.d.normalized();
     return s;
   }
 
+  /// Elastic energy stored in the contact (J): kn overlap^2 / 2 + |Fs|^2 / 2ks; 0 when not overlapping.
   static T elastic_energy(const contact_type& c, const state_type& s, T overlap) noexcept {
     if (overlap <= T(0)) return T(0);
     T e = T(0.5) * c.kn * overlap * overlap;
@@ -53,6 +61,7 @@ struct linear_friction {
     return e;
   }
 
+  /// The constant stiffnesses kn, ks (no rolling or twisting stiffness).
   static pair_stiffness<T> stiffness(const contact_type& c, const state_type&, T) noexcept {
     return {c.kn, c.ks, T(0), T(0)};
   }

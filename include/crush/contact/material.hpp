@@ -19,6 +19,8 @@ struct material {
   T density = T(2650);          ///< kg/m^3
   T friction_angle = T(0.5);    ///< rad (YADE default 0.5 rad = 28.6 deg)
 
+  /// Throws invalid_argument unless young and density are finite and > 0, poisson is finite and
+  /// >= 0 and friction_angle is in [0, pi/2]; `what` names the material in the message.
   void validate(const char* what = "material") const {
     require_positive(detail::cat(what, " Young's modulus"), young, "Pa");
     require_non_negative(detail::cat(what, " stiffness ratio (poisson)"), poisson);
@@ -52,11 +54,12 @@ constexpr T yade_platen_stiffness(T e_platen, T e_sphere, T r) noexcept {
   return T(2) * e_platen * e_sphere * r / (e_platen + e_sphere);
 }
 
-/// Mass and moment of inertia of a homogeneous sphere: m = 4/3 pi rho R^3, I = 2/5 m R^2.
+/// Mass of a homogeneous sphere of density rho (kg/m^3) and radius r (m): m = 4/3 pi rho R^3, kg.
 template <std::floating_point T>
 constexpr T sphere_mass(T density, T r) noexcept {
   return T(4) / T(3) * std::numbers::pi_v<T> * density * r * r * r;
 }
+/// Moment of inertia of a homogeneous sphere of mass m (kg) and radius r (m): I = 2/5 m R^2, kg m^2.
 template <std::floating_point T>
 constexpr T sphere_inertia(T mass, T r) noexcept {
   return T(2) / T(5) * mass * r * r;

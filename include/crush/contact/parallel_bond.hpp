@@ -18,18 +18,24 @@
 
 namespace crush {
 
+/// Potyondy-Cundall parallel bond law (a BondLaw): an elastic beam of radius lambda min(R1, R2) that
+/// carries force and moments, in parallel with a linear frictional contact; breaks on the maximum
+/// tensile or shear stress of its cross-section.
 template <std::floating_point T>
 struct parallel_bond {
-  using value_type = T;
+  using value_type = T;  ///< the floating-point type of the law
   static constexpr bool has_moments = true;  ///< the beam carries bending and twisting moments
-  static constexpr const char* name = "parallel_bond";
+  static constexpr const char* name = "parallel_bond";  ///< the law's identifier, for printing
 
+  /// Parameters shared by all bonds.
   struct params_type {
     T radius_multiplier = T(1);   ///< lambda: bond radius / min(R1, R2)
     T bond_young = T(0);          ///< Pa, E of the bond (kn_bar = E / (R1 + R2)); 0: the spheres' E
     T stiffness_ratio = T(4);     ///< kn_bar / ks_bar (4: the same ks/kn = 0.25 as YADE's default)
     T tan_friction = std::tan(T(0.5));  ///< of the parallel linear contact
 
+    /// Throws invalid_argument unless radius_multiplier and stiffness_ratio are finite and > 0 and
+    /// bond_young and tan_friction are finite and >= 0.
     void validate() const {
       require_positive("parallel bond radius multiplier", radius_multiplier);
       require_non_negative("parallel bond Young's modulus", bond_young, "Pa");
@@ -38,15 +44,18 @@ struct parallel_bond {
     }
   };
 
+  /// Per-bond constants: beam radius R = lambda min(R1, R2), area A = pi R^2, moment of inertia
+  /// I = pi R^4 / 4 and polar moment J = 2 I.
   struct bond_type {
-    T kn_bar = 0, ks_bar = 0;   ///< Pa/m, stiffness per unit area (P&C Eq. 8-9)
-    T area = 0, inertia = 0, polar = 0, radius = 0;  ///< m^2, m^4, m^4, m
-    T sigma_c = 0, tau_c = 0;   ///< Pa, tensile and shear strengths
-    T kn = 0, ks = 0;           ///< N/m, the parallel linear contact
+    T kn_bar = 0 /**< Pa/m, normal */, ks_bar = 0;   ///< Pa/m, shear stiffness per unit area (P&C Eq. 8-9)
+    T area = 0 /**< m^2, A */, inertia = 0 /**< m^4, I */, polar = 0 /**< m^4, J */, radius = 0;  ///< m, R
+    T sigma_c = 0 /**< Pa, tensile strength */, tau_c = 0;   ///< Pa, shear strength
+    T kn = 0 /**< N/m, normal */, ks = 0;           ///< N/m, shear stiffness of the parallel linear contact
   };
 
+  /// Per-bond history.
   struct state_type {
-    vec3<T> normal = vec3<T>::UnitZ();
+    vec3<T> normal = vec3<T>::UnitZ();  ///< last step's unit normal, from sphere 1 to sphere 2
     T overlap = 0;                             ///< m, last step's (for the normal increment)
     T fn = 0;                                  ///< N, bond normal force (> 0 compression)
     vec3<T> fs = vec3<T>::Zero();              ///< N, bond shear force
@@ -84,6 +93,8 @@ struct parallel_bond {
     return s;
   }
 
+  /// Elastic energy (J) of the beam (normal, shear, bending, twisting) plus that of the parallel
+  /// contact when `overlap` (m) > 0.
   static T elastic_energy(const bond_type& b, const state_type& s, T overlap) noexcept {
     T e = T(0.5) * s.fn * s.fn / (b.kn_bar * b.area) + T(0.5) * s.fs.squaredNorm() / (b.ks_bar * b.area) +
           T(0.5) * s.m_bend.squaredNorm() / (b.kn_bar * b.inertia) + T(0.5) * s.m_twist.squaredNorm() / (b.ks_bar * b.polar);
@@ -91,9 +102,11 @@ struct parallel_bond {
     return e;
   }
 
+  /// Beam plus parallel contact: kn = kn_bar A + kn, ks = ks_bar A + ks, kr = kn_bar I, ktw = ks_bar J.
   static pair_stiffness<T> stiffness(const bond_type& b, const state_type&) noexcept {
     return {b.kn_bar * b.area + b.kn, b.ks_bar * b.area + b.ks, b.kn_bar * b.inertia, b.ks_bar * b.polar};
   }
+  /// Always true: a broken bond is removed (pair_response::remove), so a live state is intact.
   static bool intact(const state_type&) noexcept { return true; }  // a broken bond is removed
 
   /// One step (P&C 2004, Eqs. 11-15): increments of force and moment, maximum stresses

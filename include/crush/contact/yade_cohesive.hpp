@@ -19,26 +19,29 @@ namespace crush {
 
 /// The reference state of a new bond.
 enum class bond_reference {
-  force_free,  // Fn = kn (u_n - u_n at bonding): bonding changes no force (the default)
-  yade_stock,  // Fn = kn u_n, as stock YADE: bonds made across a gap start in tension
+  force_free,  ///< Fn = kn (u_n - u_n at bonding): bonding changes no force (the default)
+  yade_stock,  ///< Fn = kn u_n, as stock YADE: bonds made across a gap start in tension
 };
 
 /// YADE's cohesive-frictional law. `Moments` adds YADE's bending and twisting springs (total
 /// form, from the relative orientation since bonding); they never break a bond (as in YADE).
 template <std::floating_point T, bool Moments = false>
 struct yade_cohesive {
-  using value_type = T;
-  static constexpr bool has_moments = Moments;
-  static constexpr bool needs_orientation = Moments;
+  using value_type = T;  ///< the floating-point type of the law
+  static constexpr bool has_moments = Moments;  ///< the bond exerts bending and twisting moments
+  static constexpr bool needs_orientation = Moments;  ///< step() reads the orientations q1, q2
+  /// The law's identifier, for printing.
   static constexpr const char* name = Moments ? "yade_cohesive_moments" : "yade_cohesive";
 
+  /// Parameters shared by all bonds.
   struct params_type {
     T tan_friction = std::tan(T(0.5));       ///< tan of the friction angle (YADE default 0.5 rad)
     bool cohesion_disables_friction = false;  ///< YADE default: friction adds to shear adhesion
     T alpha_kr = T(2);                        ///< YADE alphaKr: kr = alpha_kr ks R1 R2
     T alpha_ktw = T(2);                       ///< YADE alphaKtw: ktw = alpha_ktw ks R1 R2
-    bond_reference reference = bond_reference::force_free;
+    bond_reference reference = bond_reference::force_free;  ///< the force-free state of a new bond
 
+    /// Throws invalid_argument unless tan_friction, alpha_kr and alpha_ktw are finite and >= 0.
     void validate() const {
       require_non_negative("bond tan(friction angle)", tan_friction);
       require_non_negative("bond alpha_kr", alpha_kr);
@@ -61,7 +64,7 @@ struct yade_cohesive {
     vec3<T> normal = vec3<T>::UnitZ();       ///< last step's unit normal
     vec3<T> shear_force = vec3<T>::Zero();   ///< N
     T unp = 0;                  ///< m, overlap of the force-free state (YADE CohFrictPhys::unp)
-    bool cohesion_broken = false;
+    bool cohesion_broken = false;  ///< broken in shear: now a cohesionless frictional contact
   };
 
   /// The constants of a bond between spheres of radii r1, r2 (YADE Ip2_CohFrictMat_CohFrictMat
@@ -98,10 +101,12 @@ struct yade_cohesive {
     return e;
   }
 
+  /// kn, ks and, while cohesive, kr and ktw (0 without moments or once broken).
   static pair_stiffness<T> stiffness(const bond_type& b, const state_type& s) noexcept {
     if (s.cohesion_broken) return {b.kn, b.ks, T(0), T(0)};
     return {b.kn, b.ks, b.kr, b.ktw};
   }
+  /// False once the bond has lost its cohesion in shear (it then acts as a frictional contact).
   static bool intact(const state_type& s) noexcept { return !s.cohesion_broken; }
 
   /// YADE SetBreakingState: the bond becomes a cohesionless frictional contact.

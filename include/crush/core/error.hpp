@@ -29,16 +29,20 @@ class invalid_argument : public error {
 /// Malformed input data: a file or a stream. Carries where the problem is.
 class input_error : public error {
  public:
+  /// Error at `line`:`column` (1-based, 0 if unknown) of `source` (a file name; empty prints
+  /// "<input>"); the message is prefixed with "source:line:column: ".
   input_error(std::string source, std::size_t line, std::size_t column, const std::string& what)
       : error(where(source, line, column) + what),
         source_(std::move(source)),
         line_(line),
         column_(column) {}
+  /// Error with no known location: source() is empty, line() and column() are 0.
   explicit input_error(const std::string& what) : error(what) {}
 
+  /// File name or stream label given at construction; empty if unknown.
   const std::string& source() const noexcept { return source_; }
-  std::size_t line() const noexcept { return line_; }      // 1-based, 0 if unknown
-  std::size_t column() const noexcept { return column_; }  // 1-based, 0 if unknown
+  std::size_t line() const noexcept { return line_; }      ///< 1-based, 0 if unknown
+  std::size_t column() const noexcept { return column_; }  ///< 1-based, 0 if unknown
 
  private:
   static std::string where(const std::string& source, std::size_t line, std::size_t column) {

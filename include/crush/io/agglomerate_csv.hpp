@@ -76,9 +76,9 @@ enum class bond_values { none, force, cohesion };
 /// The optional per-bond values of a bonds file, in the order of agglomerate::bonds.
 template <std::floating_point T>
 struct bond_table {
-  bond_values kind = bond_values::none;
+  bond_values kind = bond_values::none;  ///< which values the file gave; none leaves normal and shear empty
   std::vector<T> normal;  ///< N (force) or Pa (cohesion)
-  std::vector<T> shear;
+  std::vector<T> shear;   ///< N (force) or Pa (cohesion), same kind as normal
 };
 
 /// Writes the bonds as CSV: i,j,length_m and, when given, normal_strength_N,shear_strength_N.

@@ -21,14 +21,15 @@ namespace crush::io {
 
 /// One parsed CSV file: an optional header row and the data rows, each field with its position.
 struct csv_table {
+  /// One field of a row, as read, and where it starts in the file.
   struct field {
-    std::string text;
+    std::string text;        ///< content without enclosing quotes ("" read as "); unquoted fields are not trimmed
     std::size_t line = 0;    ///< 1-based line of the file
     std::size_t column = 0;  ///< 1-based character column where the field starts
   };
   std::string source;                  ///< file name (or "<stdin>") for messages
   std::vector<std::string> header;     ///< empty when the file has no header row
-  std::vector<std::vector<field>> rows;
+  std::vector<std::vector<field>> rows;  ///< data rows (header, blank and '#' lines excluded), equal widths
 
   /// Index of the named header column; throws input_error listing the columns there are.
   std::size_t column_index(std::string_view name) const {
@@ -40,6 +41,7 @@ struct csv_table {
                       crush::detail::cat("no column '", name, "' (columns: ", have.empty() ? "none" : have, ")"));
   }
 
+  /// Whether the header has a column named `name` (always false without a header).
   bool has_column(std::string_view name) const {
     for (const auto& h : header)
       if (h == name) return true;
@@ -66,6 +68,8 @@ struct csv_table {
     return parse_number<T>(row[c]);
   }
 
+  /// Field `f` as a number of type T: surrounding blanks and a leading '+' allowed, "nan"/"inf"
+  /// accepted; throws input_error at the field on garbage, range overflow or underflow to 0.
   template <std::floating_point T>
   T parse_number(const field& f) const {
     std::string_view s = f.text;

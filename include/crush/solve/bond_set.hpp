@@ -21,7 +21,7 @@ struct sphere_view {
   const T* u = nullptr;  ///< m, 3 per sphere
   const T* v = nullptr;  ///< m/s
   const T* w = nullptr;  ///< rad/s; nullptr without rotations
-  const T* radius = nullptr;
+  const T* radius = nullptr;  ///< m, 1 per sphere
   const Eigen::Quaternion<T>* q = nullptr;  ///< nullptr unless the law needs orientations
 };
 
@@ -29,30 +29,41 @@ struct sphere_view {
 /// (flat arrays of 3 per sphere; torque nullptr without rotations).
 template <std::floating_point T>
 struct force_view {
-  T* f = nullptr;
-  T* t = nullptr;
+  T* f = nullptr;  ///< N, 3 per sphere
+  T* t = nullptr;  ///< N m, 3 per sphere; nullptr without rotations
 };
 
 /// The generic bond set: one struct of constants and one of history per bond.
 template <class Law>
 class generic_bond_set {
  public:
-  using T = typename Law::value_type;
-  using bond_type = typename Law::bond_type;
-  using state_type = typename Law::state_type;
+  using T = typename Law::value_type;            ///< scalar type of the law
+  using bond_type = typename Law::bond_type;    ///< the law's per-bond constants
+  using state_type = typename Law::state_type;  ///< the law's per-bond history
 
+  /// Number of bonds in the set (active bonds; `b` below is a position in 0..size()-1).
   std::size_t size() const noexcept { return i_.size(); }
+  /// Index of bond b's first sphere.
   std::uint32_t i(std::size_t b) const noexcept { return i_[b]; }
+  /// Index of bond b's second sphere.
   std::uint32_t j(std::size_t b) const noexcept { return j_[b]; }
+  /// Bond b's index into agglomerate::bonds (stable across compact()).
   std::uint32_t id(std::size_t b) const noexcept { return id_[b]; }
+  /// Bond b's reference separation x0[j] - x0[i] (m).
   const vec3<T>& d0(std::size_t b) const noexcept { return d0_[b]; }
+  /// A copy of bond b's constants.
   bond_type constants(std::size_t b) const noexcept { return c_[b]; }
+  /// A copy of bond b's history.
   state_type state(std::size_t b) const noexcept { return s_[b]; }
+  /// Replaces bond b's constants and history.
   void set(std::size_t b, const bond_type& c, const state_type& s) noexcept { c_[b] = c, s_[b] = s; }
 
+  /// Reserves room for n bonds.
   void reserve(std::size_t n) {
     i_.reserve(n), j_.reserve(n), id_.reserve(n), d0_.reserve(n), c_.reserve(n), s_.reserve(n);
   }
+  /// Appends a bond between spheres i and j with agglomerate index `id`, reference separation d0
+  /// (m), constants and history; the two radii (m) are for batched sets, the generic one ignores them.
   void push(std::uint32_t i, std::uint32_t j, std::uint32_t id, const vec3<T>& d0, const bond_type& c,
             const state_type& s, T, T) {
     i_.push_back(i), j_.push_back(j), id_.push_back(id), d0_.push_back(d0), c_.push_back(c), s_.push_back(s);
@@ -80,10 +91,13 @@ class generic_bond_set {
     i_.resize(out), j_.resize(out), id_.resize(out), d0_.resize(out), c_.resize(out), s_.resize(out);
   }
 
+  /// The pair kinematics of bond b from the spheres' current state.
   pair_kinematics<T> kinematics(const sphere_view<T>& sv, std::size_t b) const noexcept {
     return make_kinematics(sv, i_[b], j_[b], d0_[b]);
   }
 
+  /// The pair kinematics of spheres i and j with reference separation d0 (m): separation, velocities,
+  /// spins (zero without rotations), radii and, when present, orientations.
   static pair_kinematics<T> make_kinematics(const sphere_view<T>& sv, std::uint32_t i, std::uint32_t j,
                                             const vec3<T>& d0) noexcept {
     pair_kinematics<T> k;
@@ -122,6 +136,7 @@ struct bond_set_of {
 /// A law opts into a batched set by specialising bond_set_of (see yade_cohesive_batch.hpp).
 }  // namespace detail
 
+/// The bond set a scene uses for Law: the generic one unless the law provides a batched set.
 template <class Law>
 using bond_set_for = typename detail::bond_set_of<Law>::type;
 

@@ -12,6 +12,7 @@ struct scene_features {
   bool platen_friction = false;   ///< tangential springs and Coulomb friction at the platens
   bool gravity = false;           ///< body force m g along -z
 
+  /// Equal when every switch is equal.
   friend constexpr bool operator==(const scene_features&, const scene_features&) = default;
 };
 

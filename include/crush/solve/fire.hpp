@@ -23,26 +23,27 @@ struct fire_options {
   double increment_strain = 2e-5;   ///< platen increment per load step, as a fraction of d
   double force_tolerance = 1e-3;    ///< equilibrium: max sphere residual <= tol x force scale
   std::size_t n_min = 5;            ///< FIRE N_min
-  double f_inc = 1.1;
-  double f_dec = 0.5;
-  double alpha_start = 0.1;
-  double f_alpha = 0.99;
+  double f_inc = 1.1;               ///< FIRE f_inc: time-step growth after n_min downhill steps
+  double f_dec = 0.5;               ///< FIRE f_dec: time-step cut when going uphill
+  double alpha_start = 0.1;         ///< FIRE alpha_start: initial velocity-mixing weight
+  double f_alpha = 0.99;            ///< FIRE f_alpha: decay of the mixing weight
   double dt_max_factor = 0.9;       ///< dt_max = this x the stability limit of undamped leapfrog
   bool extrapolate = true;          ///< start each load step from the last step's displacement field
-  // Avalanches: `dynamic` lets the bonds that break at an equilibrium release their load through
-  // the explicit damped dynamics at fixed platen (leapfrog, Cundall damping, breakage on), as an
-  // explicit run does in the limit of zero platen speed; `quasi_static` relaxes between breaks.
+  /// Avalanches: true lets the bonds that break at an equilibrium release their load through the
+  /// explicit damped dynamics at fixed platen (leapfrog, Cundall damping, breakage on), as an
+  /// explicit run does in the limit of zero platen speed; false (quasi-static) relaxes between breaks.
   bool dynamic_avalanche = false;
   double avalanche_damping = 0.2;       ///< the explicit solver's damping, for the same dynamics
   std::size_t avalanche_quiet_steps = 2000;  ///< dynamics end after this many steps without a break
-  std::size_t avalanche_max_steps = 2000000;
-  // Per relaxation. A relaxation that does not converge in this many iterations is counted
-  // (fire_counters::unconverged, reported in the result) and the load step goes on: once the grain
-  // has fallen apart its pieces are mechanisms without an equilibrium, and the stop rule ends the
-  // test soon after.
+  std::size_t avalanche_max_steps = 2000000;  ///< a dynamic avalanche longer than this throws
+  /// Iterations per relaxation. A relaxation that does not converge in this many is counted
+  /// (fire_counters::unconverged, reported in the result) and the load step goes on: once the grain
+  /// has fallen apart its pieces are mechanisms without an equilibrium, and the stop rule ends the
+  /// test soon after.
   std::size_t max_iterations = 20000;
   std::size_t max_avalanche = 100000;   ///< relaxations at one displacement
 
+  /// Throws crush::invalid_argument if a setting is out of range.
   void validate() const {
     require_positive("FIRE increment (strain)", increment_strain);
     require_positive("FIRE force tolerance", force_tolerance);
@@ -59,8 +60,8 @@ struct fire_options {
 
 /// Counters of a FIRE test (for the speed-accuracy study).
 struct fire_counters {
-  std::uint64_t load_steps = 0;
-  std::uint64_t relaxations = 0;
+  std::uint64_t load_steps = 0;       ///< platen increments (load_step calls)
+  std::uint64_t relaxations = 0;      ///< FIRE relaxations to equilibrium
   std::uint64_t iterations = 0;       ///< force evaluations (FIRE and dynamic steps)
   std::uint64_t dynamic_steps = 0;    ///< of them, explicit steps of dynamic avalanches
   std::uint64_t unconverged = 0;      ///< relaxations stopped at max_iterations
@@ -69,10 +70,10 @@ struct fire_counters {
 /// The FIRE quasi-static solver, a policy of diametral_test (it is "quasi-static": the fixture
 /// drives it by load_step instead of time steps).
 struct fire_relaxation {
-  static constexpr const char* name = "fire";
-  static constexpr bool quasi_static = true;
-  fire_options options{};
-  fire_counters counters{};
+  static constexpr const char* name = "fire";  ///< solver name, for messages
+  static constexpr bool quasi_static = true;   ///< driven by load_step, not by time steps
+  fire_options options{};                      ///< settings
+  fire_counters counters{};                    ///< work done so far
 
  private:
   // The last load step's increments of displacement and rotation of every sphere (m, rad), for
@@ -145,6 +146,8 @@ struct fire_relaxation {
     scene.advance_step_counter();
   }
 
+  /// Called once before the first load step: validates the options and turns breakage off (the
+  /// solver turns it on only to test the bonds at equilibrium).
   template <class Scene>
   void start(Scene& scene, typename Scene::value_type) {
     options.validate();

@@ -60,16 +60,16 @@ inline void rotate_orientations(P& p, T dt) {
 
 /// No damping.
 struct no_damping {
-  static constexpr const char* name = "none";
-  double coefficient() const noexcept { return 0.0; }
+  static constexpr const char* name = "none";           ///< damping name, for messages
+  double coefficient() const noexcept { return 0.0; }  ///< the damping coefficient lambda: 0
 };
 
 /// Cundall's non-viscous local damping (Cundall 1987; YADE NewtonIntegrator.damping): each
 /// acceleration component is scaled by 1 - lambda sign(a v).
 struct cundall_damping {
-  static constexpr const char* name = "cundall";
-  double lambda = 0.2;
-  double coefficient() const noexcept { return lambda; }
+  static constexpr const char* name = "cundall";          ///< damping name, for messages
+  double lambda = 0.2;                                    ///< dimensionless, meant in [0, 1) (not validated)
+  double coefficient() const noexcept { return lambda; }  ///< the damping coefficient lambda
 };
 
 namespace detail {
@@ -127,15 +127,18 @@ concept damping_policy = requires(const D& d) {
 /// v(t + dt/2) = v(t - dt/2) + a dt, x(t + dt) = x(t) + v(t + dt/2) dt.
 template <class Damping = cundall_damping>
 struct leapfrog {
-  static constexpr const char* name = "leapfrog";
-  Damping damping{};
+  static constexpr const char* name = "leapfrog";  ///< integrator name, for messages
+  Damping damping{};                               ///< the local damping applied to accelerations
 
   /// Factor by which damping shrinks the stability limit: (1 + lambda) on the acceleration.
   double stability_factor() const noexcept { return 1.0 / std::sqrt(1.0 + damping.coefficient()); }
 
+  /// Called once before the first step with the time step (s): nothing to prepare.
   template <class Scene>
   void start(Scene&, typename Scene::value_type) {}
 
+  /// One time step of dt (s): forces at x(t), kick and drift of the spheres, platen drift,
+  /// step counter.
   template <class Scene>
   void step(Scene& scene, typename Scene::value_type dt) {
     using T = typename Scene::value_type;
@@ -157,14 +160,17 @@ struct leapfrog {
 /// they are first-order accurate. Damping uses the current velocity.
 template <class Damping = cundall_damping>
 struct symplectic_euler {
-  static constexpr const char* name = "euler";
-  Damping damping{};
+  static constexpr const char* name = "euler";  ///< integrator name, for messages
+  Damping damping{};                            ///< the local damping applied to accelerations
 
+  /// Factor by which damping shrinks the stability limit, 1 / sqrt(1 + lambda).
   double stability_factor() const noexcept { return 1.0 / std::sqrt(1.0 + damping.coefficient()); }
 
+  /// Called once before the first step with the time step (s): nothing to prepare.
   template <class Scene>
   void start(Scene&, typename Scene::value_type) {}
 
+  /// One time step of dt (s): forces at x(t), then v and x updated, platen drift, step counter.
   template <class Scene>
   void step(Scene& scene, typename Scene::value_type dt) {
     using T = typename Scene::value_type;
@@ -193,18 +199,24 @@ struct symplectic_euler {
 /// Velocities are second-order accurate at whole steps. Pair laws see the half-step velocity.
 template <class Damping = cundall_damping>
 struct velocity_verlet {
-  static constexpr const char* name = "verlet";
+  static constexpr const char* name = "verlet";  ///< integrator name, for messages
+  /// The forces of a step are computed after the drift, at the new positions and platen offset
+  /// (the fixture reads the platen offset accordingly).
   static constexpr bool forces_after_drift = true;
-  Damping damping{};
+  Damping damping{};  ///< the local damping applied to accelerations
 
+  /// Factor by which damping shrinks the stability limit, 1 / sqrt(1 + lambda).
   double stability_factor() const noexcept { return 1.0 / std::sqrt(1.0 + damping.coefficient()); }
 
+  /// Called once before the first step with the time step dt (s): computes the initial forces
+  /// that the first half kick uses.
   template <class Scene>
   void start(Scene& scene, typename Scene::value_type dt) {
     scene.update_neighbors();
     scene.compute_forces(dt);
   }
 
+  /// One time step of dt (s): half kick, drift of spheres and platen, forces, half kick.
   template <class Scene>
   void step(Scene& scene, typename Scene::value_type dt) {
     using T = typename Scene::value_type;

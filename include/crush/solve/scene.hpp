@@ -53,8 +53,8 @@ constexpr bool needs_orientation() {
 template <std::floating_point T>
 struct break_event {
   std::uint32_t bond = 0;  ///< index into agglomerate::bonds
-  std::uint64_t step = 0;
-  failure_mode mode = failure_mode::intact;
+  std::uint64_t step = 0;                    ///< the scene's step_count() when it broke
+  failure_mode mode = failure_mode::intact;  ///< tension or shear, as the criterion decided
   vec3<T> position = vec3<T>::Zero();  ///< m, midpoint of the two centres
 };
 
@@ -69,6 +69,7 @@ struct scene_parameters {
   vec3<T> gravity{T(0), T(0), T(-9.81)};    ///< m/s^2; used when gravity is on
   T verlet_skin = T(0.3);                   ///< fraction of the smallest radius
 
+  /// Throws crush::invalid_argument if a parameter is out of range (the laws' own included).
   void validate() const {
     spheres.validate("sub-sphere material");
     if (!(platen_young > T(0)) || std::isnan(platen_young))
@@ -87,8 +88,9 @@ struct scene_parameters {
 template <std::floating_point T, bool Rotations, bool Orientations = false>
 struct particle_state {
   static_assert(Rotations || !Orientations, "orientations need rotational degrees of freedom");
-  static constexpr bool has_rotations = Rotations;
-  static constexpr bool has_orientations = Orientations;
+  static constexpr bool has_rotations = Rotations;        ///< w, torque, inertia are present
+  static constexpr bool has_orientations = Orientations;  ///< q is present
+  /// V with rotations, an empty placeholder without.
   template <class V>
   using if_rot = std::conditional_t<Rotations, V, detail::absent>;
 
@@ -103,10 +105,14 @@ struct particle_state {
   [[no_unique_address]] if_rot<std::vector<vec3<T>>> torque;   ///< N m
   [[no_unique_address]] if_rot<std::vector<T>> inertia;        ///< kg m^2
   [[no_unique_address]] if_rot<std::vector<T>> inv_inertia;    ///< 1/(kg m^2)
+  /// Orientations (unit quaternions, identity at the start); only when the bond law needs them.
   [[no_unique_address]] std::conditional_t<Orientations, std::vector<Eigen::Quaternion<T>>, detail::absent> q;
 
+  /// Number of sub-spheres.
   std::size_t size() const noexcept { return x0.size(); }
+  /// Current centre of sphere s, x0 + u (m).
   vec3<T> position(std::size_t s) const noexcept { return x0[s] + u[s]; }
+  /// Moves sphere s's centre to x (m) by setting its displacement.
   void set_position(std::size_t s, const vec3<T>& x) noexcept { u[s] = x - x0[s]; }
   /// Centre of sphere j minus centre of sphere i, from the displacements.
   vec3<T> separation(std::size_t i, std::size_t j) const noexcept {
@@ -119,21 +125,22 @@ template <std::floating_point T, scene_features Features, class Bond, class Crit
           class Contact = linear_friction<T>>
 class scene {
  public:
-  using value_type = T;
-  using bond_law = Bond;
-  using contact_law = Contact;
-  using criterion_type = Criterion;
-  using parameters = scene_parameters<T, Bond, Contact>;
-  static constexpr scene_features features = Features;
+  using value_type = T;                                   ///< scalar type
+  using bond_law = Bond;                                  ///< pair law of the bonds
+  using contact_law = Contact;                            ///< pair law of the unbonded contacts
+  using criterion_type = Criterion;                       ///< failure criterion of the bonds
+  using parameters = scene_parameters<T, Bond, Contact>;  ///< physical parameters
+  static constexpr scene_features features = Features;    ///< what the scene models
 
   static_assert(crush::BondLaw<Bond>, "the bond law must satisfy crush::BondLaw (crush/contact/concepts.hpp)");
   static_assert(crush::ContactLaw<Contact>, "the contact law must satisfy crush::ContactLaw (crush/contact/concepts.hpp)");
   static_assert(std::is_same_v<typename Bond::value_type, T>, "bond law scalar must match the scene's");
   static_assert(FailureCriterion<Criterion, T>, "Criterion must satisfy crush::FailureCriterion");
+  /// Whether the spheres carry orientations (the bond law needs them: moments).
   static constexpr bool orientations = detail::needs_orientation<Bond>();
   static_assert(!orientations || Features.rotations,
                 "a bond law with moments needs a scene with rotations (scene_features::rotations)");
-  using particles_type = particle_state<T, Features.rotations, orientations>;
+  using particles_type = particle_state<T, Features.rotations, orientations>;  ///< the sub-spheres' state
 
   /// Builds the scene of one test: the agglomerate's spheres at rest, its bonds made force-free
   /// with the given strengths (N), platens touching the grain at its lowest and highest points.
@@ -151,27 +158,34 @@ class scene {
   }
 
   // ---- state --------------------------------------------------------------------------------
+  /// The sub-spheres' state (solvers integrate it in place).
   particles_type& particles() noexcept { return p_; }
+  /// The sub-spheres' state.
   const particles_type& particles() const noexcept { return p_; }
+  /// The physical parameters (validated).
   const parameters& params() const noexcept { return params_; }
 
-  /// Platen faces: z = start + offset; the offsets are what moves (small numbers, for float).
-  T top_platen() const noexcept { return z_top0_ + du_top_; }        // m
-  T bottom_platen() const noexcept { return z_bottom0_ + du_bottom_; }  // m
-  T top_offset() const noexcept { return du_top_; }  // m, < 0 once the platen has moved down
-  T bottom_offset() const noexcept { return du_bottom_; }
-  void set_top_platen(T z) noexcept { set_top_offset(z - z_top0_); }
-  void set_bottom_platen(T z) noexcept { du_bottom_ = z - z_bottom0_; }
+  /// z of the top platen's face (m). Platen faces: z = start + offset; the offsets are what moves
+  /// (small numbers, for float).
+  T top_platen() const noexcept { return z_top0_ + du_top_; }
+  T bottom_platen() const noexcept { return z_bottom0_ + du_bottom_; }  ///< m, z of the bottom platen's face
+  T top_offset() const noexcept { return du_top_; }  ///< m, < 0 once the platen has moved down
+  T bottom_offset() const noexcept { return du_bottom_; }  ///< m, > 0 once the platen has moved up
+  void set_top_platen(T z) noexcept { set_top_offset(z - z_top0_); }  ///< moves the top face to z (m)
+  void set_bottom_platen(T z) noexcept { du_bottom_ = z - z_bottom0_; }  ///< moves the bottom face to z (m)
+  /// Sets the top offset (m) and clears the compensation carry of drift_platens().
   void set_top_offset(T du) noexcept {
     du_top_ = du;
     du_top_carry_ = T(0);
   }
-  /// Overlap of sphere s with the top / bottom platen (m; > 0 in contact).
+  /// Overlap of sphere s with the top platen (m; > 0 in contact).
   T top_overlap(std::size_t s) const noexcept { return (p_.u[s].z() - du_top_) - gap_top_[s]; }
+  /// Overlap of sphere s with the bottom platen (m; > 0 in contact).
   T bottom_overlap(std::size_t s) const noexcept { return (du_bottom_ - p_.u[s].z()) - gap_bottom_[s]; }
   /// Velocity of the top platen along z (m/s; < 0 compresses). Integrators move the platen with
   /// the spheres, as YADE's NewtonIntegrator moves a body of imposed velocity.
   T top_velocity() const noexcept { return top_velocity_; }
+  /// Sets the top platen's velocity along z (m/s; < 0 compresses).
   void set_top_velocity(T v) noexcept { top_velocity_ = v; }
   /// Moves the top platen by v dt, with Kahan's compensated summation (Higham, "Accuracy and
   /// Stability of Numerical Algorithms", 4.3): a plain sum loses every step below half an ulp of
@@ -183,29 +197,35 @@ class scene {
     du_top_carry_ = (t - du_top_) - y;
     du_top_ = t;
   }
-  T initial_gap() const noexcept { return z_top0_ - z_bottom0_; }  // m, platen gap at the start
-  T top_platen_start() const noexcept { return z_top0_; }
+  T initial_gap() const noexcept { return z_top0_ - z_bottom0_; }  ///< m, platen gap at the start
+  T top_platen_start() const noexcept { return z_top0_; }  ///< m, z of the top face at the start
 
-  /// Force the grain exerts on the top platen along +z (N) and on the bottom one along -z, as
-  /// computed by the last compute_forces (YADE O.forces.f(platen)).
+  /// Force the grain exerts on the top platen along +z (N), as computed by the last compute_forces
+  /// (YADE O.forces.f(platen)).
   T force_top() const noexcept { return force_top_; }
+  /// Force the grain exerts on the bottom platen along -z (N), as computed by the last compute_forces.
   T force_bottom() const noexcept { return force_bottom_; }
 
-  std::size_t bond_count_initial() const noexcept { return bond_count0_; }
-  std::size_t bonds_intact() const noexcept { return intact_; }
-  std::size_t bonds_active() const noexcept { return bonds_.size(); }  // intact + sliding ones
+  std::size_t bond_count_initial() const noexcept { return bond_count0_; }  ///< bonds of the agglomerate
+  std::size_t bonds_intact() const noexcept { return intact_; }  ///< bonds not yet broken
+  std::size_t bonds_active() const noexcept { return bonds_.size(); }  ///< intact + sliding ones
+  /// Unbonded contacts in touch at the last compute_forces (0 without unbonded contacts).
   std::size_t contacts_active() const noexcept { return contacts_active_; }
+  /// Steps (or quasi-static load steps) taken; stamps break_event::step.
   std::uint64_t step_count() const noexcept { return step_; }
+  /// Counts one step (called by the solvers at the end of each step).
   void advance_step_counter() noexcept { ++step_; }
 
   /// Breaks since the last clear_new_breaks() (a solver may call compute_forces several times
   /// per loading step; the fixture reads and clears them once per step).
   const std::vector<break_event<T>>& new_breaks() const noexcept { return new_breaks_; }
+  /// Forgets the breaks listed by new_breaks().
   void clear_new_breaks() noexcept { new_breaks_.clear(); }
 
   /// With breakage off, compute_forces applies no failure criterion (bonds hold whatever they
   /// carry): quasi-static solvers relax to equilibrium first and test the bonds there.
   void set_breakage(bool on) noexcept { breakage_ = on; }
+  /// Whether compute_forces applies the failure criterion (on by default).
   bool breakage() const noexcept { return breakage_; }
 
   /// Intact state of every original bond (for fragments and VTK output).

@@ -67,8 +67,9 @@ inline std::vector<std::uint32_t> amd_node_order(std::size_t nodes,
 template <std::floating_point T>
 class sparse_ldlt {
  public:
-  using index = std::int32_t;
+  using index = std::int32_t;  ///< type of unknown indices and pattern positions (as in Eigen's AMD)
 
+  /// An empty factorisation; call analyze() first.
   sparse_ldlt() = default;
 
   /// Symbolic analysis of the pattern (elimination tree, column counts; Davis 2005, ldl_symbolic).
@@ -148,7 +149,9 @@ class sparse_ldlt {
     factorized_ = false;
   }
 
+  /// Number of unknowns n.
   index size() const noexcept { return n_; }
+  /// Entries of L below the diagonal (the pattern's fill included).
   std::size_t factor_nonzeros() const noexcept { return li_.size(); }
   /// The multiply-adds of one numeric factorisation, sum over columns of (count of L's column)^2
   /// (the left-looking up-looking LDL^T of Davis 2005 does that many): a cost model that depends
@@ -158,8 +161,11 @@ class sparse_ldlt {
     for (const index c : lnz_) w += static_cast<double>(c) * static_cast<double>(c + 1);
     return w;
   }
+  /// Largest row count of L below the diagonal: c of the rounding bound on a pivot.
   index max_row_count() const noexcept { return max_row_count_; }
+  /// Column pointers of A's upper-triangle pattern, as given to analyze() (n + 1 entries).
   const std::vector<index>& column_pointers() const noexcept { return ap_; }
+  /// Row indices of A's upper-triangle pattern, as given to analyze(); values arrays follow them.
   const std::vector<index>& row_indices() const noexcept { return ai_; }
   /// Position in the value array of the diagonal entry of column k.
   index diagonal_position(index k) const noexcept { return diag_pos_[uz(k)]; }
@@ -168,7 +174,10 @@ class sparse_ldlt {
   T default_tolerance() const noexcept {
     return T(1024) * static_cast<T>(max_row_count_ + 1) * std::numeric_limits<T>::epsilon() / T(2);
   }
+  /// The relative null-pivot tolerance: a pivot <= this x scale_k pins unknown k.
   T pivot_tolerance() const noexcept { return tolerance_; }
+  /// Sets the null-pivot tolerance (> 0; analyze() resets it to default_tolerance()). Applies to
+  /// the next factorize, modify and unpin.
   void set_pivot_tolerance(T tol) {
     require_positive("pivot tolerance", tol);
     tolerance_ = tol;
@@ -228,6 +237,8 @@ class sparse_ldlt {
     return pinned_count_;
   }
 
+  /// Most modifications one call of modify() applies together.
+  static constexpr std::size_t max_rank = 8;
   /// A <- A + sum_m alpha_m w_m w_m^T (m < k <= max_rank), in place: Gill et al. (1974) method C1
   /// along the union of the etree paths of the nonzeros (Davis & Hager 1999), the k modifications
   /// interleaved column by column (Davis & Hager 2001: each column is read once for all k; the
@@ -237,7 +248,6 @@ class sparse_ldlt {
   /// and ends that modification: the trailing Schur complement is then singular at j, so its
   /// coupling to later unknowns vanishes as well and the rest of the modification cancels to
   /// rounding (docs/event-driven.md). Returns the number of unknowns newly pinned.
-  static constexpr std::size_t max_rank = 8;
   std::size_t modify(std::size_t k, const T* alpha, const index* idx, const T* val, std::size_t count,
                      const std::vector<T>& scale) {
     if (!factorized_) throw error("sparse_ldlt::modify before factorize");
@@ -440,9 +450,13 @@ class sparse_ldlt {
     }
   }
 
+  /// Whether unknown k is pinned (a null pivot: solves return x_k = 0).
   bool pinned(index k) const noexcept { return pinned_[uz(k)] != 0; }
+  /// Number of pinned unknowns.
   std::size_t pinned_count() const noexcept { return pinned_count_; }
+  /// The diagonal D of the factor (1 at pinned unknowns).
   const std::vector<T>& pivots() const noexcept { return d_; }
+  /// Whether factorize() has run since the last analyze().
   bool factorized() const noexcept { return factorized_; }
 
  private:

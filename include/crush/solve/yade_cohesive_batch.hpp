@@ -16,25 +16,34 @@
 
 namespace crush {
 
+/// The bond set of yade_cohesive<T, Moments> (chosen by bond_set_for): the interface of
+/// generic_bond_set, with each constant and history component in its own array.
 template <std::floating_point T, bool Moments = false>
 class yade_cohesive_batch_set {
  public:
-  using law = yade_cohesive<T, Moments>;
-  using bond_type = typename law::bond_type;
-  using state_type = typename law::state_type;
+  using law = yade_cohesive<T, Moments>;         ///< the bond law this set steps
+  using bond_type = typename law::bond_type;    ///< the law's per-bond constants
+  using state_type = typename law::state_type;  ///< the law's per-bond history
 
+  /// Number of bonds in the set (active bonds; `b` below is a position in 0..size()-1).
   std::size_t size() const noexcept { return i_.size(); }
+  /// Index of bond b's first sphere.
   std::uint32_t i(std::size_t b) const noexcept { return i_[b]; }
+  /// Index of bond b's second sphere.
   std::uint32_t j(std::size_t b) const noexcept { return j_[b]; }
+  /// Bond b's index into agglomerate::bonds (stable across compact()).
   std::uint32_t id(std::size_t b) const noexcept { return id_[b]; }
+  /// Bond b's reference separation x0[j] - x0[i] (m).
   vec3<T> d0(std::size_t b) const noexcept { return {d0x_[b], d0y_[b], d0z_[b]}; }
 
+  /// Bond b's constants, gathered from the arrays.
   bond_type constants(std::size_t b) const noexcept {
     bond_type c;
     c.kn = kn_[b], c.ks = ks_[b], c.normal_adhesion = an_[b], c.shear_adhesion = as_[b];
     if constexpr (Moments) c.kr = kr_[b], c.ktw = ktw_[b];
     return c;
   }
+  /// Bond b's history, gathered from the arrays.
   state_type state(std::size_t b) const noexcept {
     state_type s;
     s.normal = vec3<T>(nx_[b], ny_[b], nz_[b]);
@@ -44,13 +53,17 @@ class yade_cohesive_batch_set {
     return s;
   }
 
+  /// Replaces bond b's constants and history.
   void set(std::size_t b, const bond_type& c, const state_type& s) noexcept { store(b, c, s); }
 
+  /// Reserves room for n bonds.
   void reserve(std::size_t n) {
     for (auto* v : {&i_, &j_, &id_}) v->reserve(n);
     for (auto* v : columns()) v->reserve(n);
   }
 
+  /// Appends a bond between spheres i and j with agglomerate index `id`, reference separation d0
+  /// (m), constants, history and the radii r1, r2 of the two spheres (m; kept, not re-read per step).
   void push(std::uint32_t i, std::uint32_t j, std::uint32_t id, const vec3<T>& d0, const bond_type& c,
             const state_type& s, T r1, T r2) {
     i_.push_back(i), j_.push_back(j), id_.push_back(id);
@@ -64,6 +77,7 @@ class yade_cohesive_batch_set {
     resize_outputs();
   }
 
+  /// Removes the bonds at the sorted positions `gone`, keeping the order of the others.
   void compact(const std::vector<std::uint32_t>& gone) {
     std::size_t out = 0, next = 0;
     const auto cols = columns();
