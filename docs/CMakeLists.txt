@@ -9,3 +9,12 @@ add_custom_target(docs
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
   COMMENT "API reference (Doxygen) -> ${CRUSH_DOXYGEN_OUT}/html/index.html"
   VERBATIM)
+
+# The reference is complete: every public name is documented and Doxygen has nothing to say.
+if(CRUSH_BUILD_TESTS)
+  add_test(NAME "docs: the API reference builds without warnings"
+    COMMAND ${CMAKE_COMMAND} -DDOXYGEN=${DOXYGEN_EXECUTABLE} -DDOXYFILE=${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+            -DLOG=${CRUSH_DOXYGEN_OUT}/warnings.log -P ${CMAKE_CURRENT_SOURCE_DIR}/check_doxygen.cmake
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties("docs: the API reference builds without warnings" PROPERTIES LABELS docs)
+endif()

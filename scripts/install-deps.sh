@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages crush needs that are missing (apt-get; as root or with sudo).
-# Usage: scripts/install-deps.sh [build] [test] [bench] [plot] [mpi] [fuzz] [yade]   (default: build test bench plot)
+# Usage: scripts/install-deps.sh [build] [test] [bench] [plot] [mpi] [fuzz] [docs] [yade]   (default: build test bench plot)
 set -euo pipefail
 
 declare -A sets=(

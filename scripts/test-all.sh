@@ -6,7 +6,7 @@
 # tests labelled 'threads'.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh build test bench plot
+bash scripts/install-deps.sh build test bench plot docs
 
 jobs=$(nproc 2>/dev/null || echo 2)
 export CMAKE_BUILD_PARALLEL_LEVEL=$jobs CTEST_PARALLEL_LEVEL=$jobs

@@ -32,8 +32,20 @@ namespace crush {
 
 /// The library version as "major.minor.patch".
 inline constexpr const char* version_string = CRUSH_VERSION_STRING;
-inline constexpr int version_major = CRUSH_VERSION_MAJOR;
-inline constexpr int version_minor = CRUSH_VERSION_MINOR;
-inline constexpr int version_patch = CRUSH_VERSION_PATCH;
+inline constexpr int version_major = CRUSH_VERSION_MAJOR;  ///< incompatible API changes
+inline constexpr int version_minor = CRUSH_VERSION_MINOR;  ///< compatible additions
+inline constexpr int version_patch = CRUSH_VERSION_PATCH;  ///< fixes
 
 }  // namespace crush
+
+/// \namespace crush
+/// The library: agglomerates (grains of bonded sub-spheres), bond-strength distributions, bond
+/// and contact laws, failure criteria, solvers, the diametral compression test, Monte Carlo
+/// campaigns and calibration. Names in `crush::detail` are internal.
+///
+/// \namespace crush::stats
+/// Weibull statistics of strength samples: maximum likelihood and least squares fits, confidence
+/// bounds (ASTM C1239 pivotal, Wald, bootstrap), goodness of fit, size effect and convergence.
+///
+/// \namespace crush::io
+/// Reading and writing CSV tables, agglomerates (sphere and bond files), meshes and VTK frames.

@@ -15,8 +15,9 @@ namespace crush {
 
 /// One bond: the indices of its two sub-spheres, i < j.
 struct bond_pair {
-  std::uint32_t i = 0;
-  std::uint32_t j = 0;
+  std::uint32_t i = 0;  ///< index of the first sub-sphere (the smaller one)
+  std::uint32_t j = 0;  ///< index of the second sub-sphere, > i
+  /// Same two sub-spheres in the same order.
   friend bool operator==(const bond_pair&, const bond_pair&) = default;
 };
 
@@ -25,7 +26,7 @@ struct bond_pair {
 /// distinct existing sub-spheres with i < j, no bond twice, one reference length per bond.
 template <std::floating_point T>
 struct agglomerate {
-  using value_type = T;
+  using value_type = T;  ///< the floating-point type of the geometry
 
   std::vector<vec3<T>> centres;   ///< m
   std::vector<T> radii;           ///< m
@@ -33,7 +34,9 @@ struct agglomerate {
   std::vector<T> bond_length;     ///< m: centre distance when the bond was made (reference state)
   T diameter = T(0);              ///< m: the grain diameter d of sigma = F / d^2 (0: not set)
 
+  /// The number of sub-spheres.
   std::size_t size() const noexcept { return radii.size(); }
+  /// The number of bonds.
   std::size_t bond_count() const noexcept { return bonds.size(); }
 
   /// Mean number of bonds per sub-sphere, 2 B / N.

@@ -19,11 +19,12 @@ namespace crush {
 /// Which pairs of sub-spheres are bonded.
 template <std::floating_point T>
 struct bond_rule {
+  /// How `value` is read: an interaction factor f or a surface gap g.
   enum class kind { interaction_factor, gap };
-  kind type = kind::interaction_factor;
-  T value = T(1.1);  ///< default_interaction_factor
+  kind type = kind::interaction_factor;  ///< the kind of rule
+  T value = T(1.1);  ///< f (no unit) or g (m); default: default_interaction_factor
 
-  /// YADE: pairs with centre distance < f (R1 + R2), i.e. gap < (f - 1)(R1 + R2); f >= 1.
+  /// YADE: pairs with centre distance < f (R1 + R2), i.e. gap < (f - 1)(R1 + R2); 1 <= f <= 2.
   static bond_rule interaction_factor(T f) {
     require_in_range("interaction factor", f, T(1), T(2));
     return {kind::interaction_factor, f};
@@ -33,7 +34,7 @@ struct bond_rule {
     require_non_negative("bond gap", g, "m");
     return {kind::gap, g};
   }
-  /// Centre distance below which r1 and r2 are bonded.
+  /// Centre distance (m) below which spheres of radii r1, r2 (m) are bonded.
   T cutoff(T r1, T r2) const noexcept {
     return type == kind::interaction_factor ? value * (r1 + r2) : r1 + r2 + value;
   }
@@ -82,8 +83,8 @@ void detect_bonds(agglomerate<T>& a, const bond_rule<T>& rule) {
 /// The bond network of a grain at a glance.
 template <std::floating_point T>
 struct bond_report {
-  std::size_t n_spheres = 0;
-  std::size_t n_bonds = 0;
+  std::size_t n_spheres = 0;  ///< N, sub-spheres
+  std::size_t n_bonds = 0;    ///< B, bonds
   T coordination = T(0);            ///< 2 B / N
   std::size_t n_fragments = 0;      ///< connected components of the bond graph
   std::size_t largest_fragment = 0; ///< sub-spheres in the largest one
@@ -91,6 +92,7 @@ struct bond_report {
   bool connected = false;           ///< one fragment holds every sub-sphere
 };
 
+/// Counts, coordination and connected fragments of the bond network of `a`.
 template <std::floating_point T>
 bond_report<T> describe_bonds(const agglomerate<T>& a) {
   bond_report<T> r;

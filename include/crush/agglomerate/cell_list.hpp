@@ -78,6 +78,8 @@ class cell_list {
         }
   }
 
+  /// The side of the cells actually used (unit of the points): >= the requested size, larger
+  /// when the grid had to be capped at about 2 cells per point.
   T cell_side() const noexcept { return side_; }
 
  private:

@@ -19,14 +19,17 @@ namespace crush {
 class union_find {
  public:
   union_find() = default;
+  /// n singleton sets {0}, ..., {n-1}.
   explicit union_find(std::size_t n) { reset(n); }
 
+  /// Makes n singleton sets again, reusing the storage.
   void reset(std::size_t n) {
     parent_.resize(n);
     size_.assign(n, 1);
     std::iota(parent_.begin(), parent_.end(), std::uint32_t{0});
     sets_ = n;
   }
+  /// The representative of the set of a (< size()), with path halving.
   std::uint32_t find(std::uint32_t a) noexcept {
     while (parent_[a] != a) {
       parent_[a] = parent_[parent_[a]];  // path halving
@@ -45,8 +48,11 @@ class union_find {
     --sets_;
     return true;
   }
+  /// The number of disjoint sets.
   std::size_t set_count() const noexcept { return sets_; }
+  /// The number of elements in the set of a.
   std::size_t set_size(std::uint32_t a) noexcept { return size_[find(a)]; }
+  /// n, the number of elements.
   std::size_t size() const noexcept { return parent_.size(); }
 
  private:
@@ -58,9 +64,9 @@ class union_find {
 /// The fragments of a grain: label[i] in 0..count-1 for each sub-sphere, numbered in order of
 /// their smallest sub-sphere index (so labels do not depend on the order of the bonds).
 struct components {
-  std::vector<std::uint32_t> label;
+  std::vector<std::uint32_t> label;  ///< fragment of each sub-sphere, in 0..count-1
   std::vector<std::size_t> sizes;  ///< sub-spheres per fragment, indexed by label
-  std::size_t count = 0;
+  std::size_t count = 0;  ///< the number of fragments
   std::vector<std::uint32_t> scratch;  ///< storage reused by connected_components
   /// Sub-spheres in the largest fragment (0 for an empty grain).
   std::size_t largest() const noexcept {
@@ -74,6 +80,7 @@ struct components {
 
 /// Every bond counts as intact.
 struct all_intact {
+  /// True for every bond number.
   constexpr bool operator[](std::size_t) const noexcept { return true; }
 };
 

@@ -46,9 +46,11 @@ struct triangle_mesh {
     }
     return v != T(0) ? vec3<T>(c / v) : c;
   }
+  /// Moves every vertex by d (m).
   void translate(const vec3<T>& d) {
     for (auto& p : vertices) p += d;
   }
+  /// Scales every vertex by s about the origin.
   void scale(T s) {
     for (auto& p : vertices) p *= s;
   }
@@ -99,9 +101,11 @@ triangle_mesh<T> weld_vertices(const triangle_mesh<T>& m) {
 template <std::floating_point T>
 class mesh_shape {
  public:
-  using value_type = T;
-  using V = vec3<T>;
+  using value_type = T;  ///< the floating-point type of the geometry
+  using V = vec3<T>;     ///< a point or vector, m
 
+  /// The shape of `mesh` (welded, then oriented outward); throws invalid_argument for a mesh with
+  /// out-of-range indices, non-finite vertices, fewer than 4 triangles or no enclosed volume.
   /// `nominal_diameter` 0: the volume-equivalent diameter (6 V / pi)^(1/3).
   explicit mesh_shape(triangle_mesh<T> mesh, T nominal_diameter = T(0)) : m_(weld_vertices(mesh)) {
     m_.validate();
@@ -137,6 +141,7 @@ class mesh_shape {
     return mesh_shape(std::move(mesh), d);
   }
 
+  /// The welded, outward-oriented mesh.
   const triangle_mesh<T>& mesh() const noexcept { return m_; }
   /// Every edge shared by exactly two triangles with opposite directions.
   bool is_closed_manifold() const noexcept { return closed_; }
@@ -153,8 +158,11 @@ class mesh_shape {
     }
     return w / (T(4) * std::numbers::pi_v<T>);
   }
+  /// True if the winding number about p exceeds 1/2 (O(n) in the triangles).
   bool contains(const V& p) const { return winding_number(p) > T(0.5); }
 
+  /// Distance to the nearest surface point (m, > 0 inside) and the outward normal there; the sign
+  /// from pseudonormals on a closed manifold, else from contains().
   boundary_query<T> query(const V& p) const {
     const closest c = nearest(p);
     const V d = p - c.point;
@@ -170,12 +178,16 @@ class mesh_shape {
     else n = pseudonormal(c).normalized();
     return {outside ? -dist : dist, n};
   }
+  /// m^3, the enclosed volume.
   T volume() const { return volume_; }
   /// The largest depth found on a grid of 20^3 points (10^3 for an open mesh) refined by pattern
   /// search: a lower bound of the true inradius (within 0.1 % on the icosphere, see the tests).
   T inradius() const { return inradius_; }
+  /// m: the grain diameter given on construction, or the volume-equivalent one.
   T nominal_diameter() const { return diameter_; }
+  /// m: the lower corner of the vertices' bounding box.
   V lower_corner() const { return lo_; }
+  /// m: the upper corner of the vertices' bounding box.
   V upper_corner() const { return hi_; }
 
  private:

@@ -80,8 +80,10 @@ T height_along_z(const agglomerate<T>& a) {
 template <std::floating_point T>
 struct seat_report {
   mat3<T> rotation = mat3<T>::Identity();  ///< applied about the centre of volume
-  T height_before = 0, height_after = 0;   ///< m
-  std::size_t evaluations = 0;
+  /// \var height_before
+  /// m: height along z before the rotation.
+  T height_before = 0, height_after = 0;   ///< m: height along z after the rotation
+  std::size_t evaluations = 0;  ///< heights computed by the search
 };
 
 /// Rotates `a` to a stable seat between two horizontal platens: a local minimum of its height

@@ -31,21 +31,21 @@ struct packing_options {
   T radius = T(0);             ///< m: mean sub-sphere radius (0: the largest for `count`)
   T polydispersity = T(0);     ///< radii uniform in [R(1-p), R(1+p)] (YADE's rRelFuzz), 0 <= p < 1
   std::uint64_t seed = 1;      ///< the packing is a pure function of (shape, options)
-  // Relative inflation delta of the radii while relaxing: the relaxation stops when every overlap
-  // of the inflated spheres is below 0.9 delta of the radius sum, so that the true spheres are
-  // separated by gaps of at least 0.1 delta (r_i + r_j) and lie at least 0.1 delta r_i inside.
+  /// Relative inflation delta of the radii while relaxing: the relaxation stops when every overlap
+  /// of the inflated spheres is below 0.9 delta of the radius sum, so that the true spheres are
+  /// separated by gaps of at least 0.1 delta (r_i + r_j) and lie at least 0.1 delta r_i inside.
   T inflation = T(2e-3);
   std::size_t max_iterations = 0;  ///< FIRE steps per relaxation (0: automatic)
-  // After packing at the requested radius, compress to jamming (radii grown until the spheres
-  // lock, s_J) and scale the radii back: the structure is then the jammed one, every jammed
-  // contact a gap of the same relative size 1 - 1/s_J (reported as jamming_scale).
+  /// After packing at the requested radius, compress to jamming (radii grown until the spheres
+  /// lock, s_J) and scale the radii back: the structure is then the jammed one, every jammed
+  /// contact a gap of the same relative size 1 - 1/s_J (reported as jamming_scale).
   bool jam = false;
 };
 
 /// Measured properties of a packing (all from the final, verified configuration).
 template <std::floating_point T>
 struct packing_report {
-  std::size_t n_spheres = 0;
+  std::size_t n_spheres = 0;  ///< number of sub-spheres packed
   T mean_radius = T(0);     ///< m
   T solid_fraction = T(0);  ///< volume of the sub-spheres / volume of the shape
   T max_overlap = T(0);     ///< m: max over pairs of r_i + r_j - |x_i - x_j| (< 0: the smallest gap)
@@ -58,13 +58,14 @@ struct packing_report {
 /// A packing: the sub-spheres (as an agglomerate without bonds, diameter set) and its report.
 template <std::floating_point T>
 struct packing_result {
-  agglomerate<T> grain;
-  packing_report<T> report;
+  agglomerate<T> grain;       ///< the sub-spheres, no bonds yet (detect_bonds), diameter set
+  packing_report<T> report;   ///< what was measured on it
 };
 
 /// A packing request that cannot be met. The message and the members say what can be reached.
 class packing_error : public invalid_argument {
  public:
+  /// The error `what`, with what can be reached instead (see the accessors).
   packing_error(const std::string& what, double reachable_radius, std::size_t reachable_count)
       : invalid_argument(what), reachable_radius_(reachable_radius), reachable_count_(reachable_count) {}
   /// m: a radius at which the requested count was packed (0 if none was tried)

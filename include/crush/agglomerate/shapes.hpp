@@ -19,24 +19,33 @@ namespace crush {
 template <std::floating_point T>
 class sphere_shape {
  public:
-  using value_type = T;
+  using value_type = T;  ///< the floating-point type of the geometry
 
+  /// Throws invalid_argument unless `diameter` (m) is finite and > 0.
   explicit sphere_shape(T diameter) : radius_(diameter / T(2)) {
     require_positive("sphere diameter", diameter, "m");
   }
 
+  /// Signed distance R - |p| (m, > 0 inside) and outward normal p/|p| (+z at the centre).
   boundary_query<T> query(const vec3<T>& p) const {
     const T n = p.norm();
     // At the centre every direction is nearest; any unit vector is a valid normal.
     const vec3<T> dir = n > T(0) ? vec3<T>(p / n) : vec3<T>(T(0), T(0), T(1));
     return {radius_ - n, dir};
   }
+  /// True if p is inside or on the sphere.
   bool contains(const vec3<T>& p) const { return p.squaredNorm() <= radius_ * radius_; }
+  /// m^3, 4/3 pi R^3.
   T volume() const { return T(4) / T(3) * std::numbers::pi_v<T> * radius_ * radius_ * radius_; }
+  /// m: the radius (exact).
   T inradius() const { return radius_; }
+  /// m: the diameter.
   T nominal_diameter() const { return T(2) * radius_; }
+  /// m: the radius.
   T radius() const { return radius_; }
+  /// m: the lower corner (-R, -R, -R) of the bounding box.
   vec3<T> lower_corner() const { return vec3<T>::Constant(-radius_); }
+  /// m: the upper corner (R, R, R) of the bounding box.
   vec3<T> upper_corner() const { return vec3<T>::Constant(radius_); }
 
  private:
@@ -49,8 +58,10 @@ class sphere_shape {
 template <std::floating_point T>
 class ellipsoid_shape {
  public:
-  using value_type = T;
+  using value_type = T;  ///< the floating-point type of the geometry
 
+  /// The ellipsoid of semi-axes a, b, c (m) along x, y, z; throws invalid_argument unless all are
+  /// finite and > 0.
   ellipsoid_shape(T a, T b, T c) : axes_{a, b, c} {
     require_positive("ellipsoid semi-axis a", a, "m");
     require_positive("ellipsoid semi-axis b", b, "m");
@@ -71,6 +82,8 @@ class ellipsoid_shape {
     return ellipsoid_shape(s * a, s * b, s * c);
   }
 
+  /// Exact signed distance to the surface (m, > 0 inside; Eberly 2013) and the outward normal at
+  /// the nearest surface point.
   boundary_query<T> query(const vec3<T>& p) const {
     // Work in the first octant of the sorted frame, then restore signs and axis order.
     std::array<T, 3> y{};
@@ -88,16 +101,22 @@ class ellipsoid_shape {
     return {inside ? dist : -dist, n};
   }
 
+  /// True if p is inside or on the ellipsoid.
   bool contains(const vec3<T>& p) const {
     T s = T(0);
     for (int k = 0; k < 3; ++k) s += (p[k] / axes_[k]) * (p[k] / axes_[k]);
     return s <= T(1);
   }
+  /// m^3, 4/3 pi a b c.
   T volume() const { return T(4) / T(3) * std::numbers::pi_v<T> * axes_[0] * axes_[1] * axes_[2]; }
-  T inradius() const { return e_[2]; }  // the smallest semi-axis
+  T inradius() const { return e_[2]; }  ///< m: the smallest semi-axis (exact)
+  /// m: the volume-equivalent diameter 2 (abc)^(1/3).
   T nominal_diameter() const { return T(2) * std::cbrt(axes_[0] * axes_[1] * axes_[2]); }
+  /// m: the semi-axes a, b, c along x, y, z.
   const std::array<T, 3>& semi_axes() const { return axes_; }
+  /// m: the lower corner (-a, -b, -c) of the bounding box.
   vec3<T> lower_corner() const { return -upper_corner(); }
+  /// m: the upper corner (a, b, c) of the bounding box.
   vec3<T> upper_corner() const { return vec3<T>(axes_[0], axes_[1], axes_[2]); }
 
  private:

@@ -35,7 +35,7 @@ namespace crush {
 /// Pa; zeros, tests that carried no force, are left out of the fit), and where they came from.
 template <std::floating_point T>
 struct forward_sample {
-  std::vector<T> strengths;
+  std::vector<T> strengths;  ///< Pa, sigma of each test (0: the test carried no force)
   bool reused = false;      ///< read back from an earlier run (a resumed campaign), not computed now
   std::string location;     ///< e.g. the campaign directory; empty for an in-memory model
   double wall_seconds = 0;  ///< of this call
@@ -59,6 +59,7 @@ struct calibration_target {
   T m = T(0);       ///< Weibull modulus
   T sigma0 = T(0);  ///< characteristic strength (Pa)
 
+  /// Throws invalid_argument unless m and sigma0 are finite and > 0.
   void validate() const {
     require_positive("calibration: target m", m);
     require_positive("calibration: target sigma_0", sigma0, "Pa");
@@ -68,8 +69,8 @@ struct calibration_target {
 /// How the calibration searches. Tolerances of 0 are derived from the sampling error of an
 /// evaluation of `tests` strengths (a quarter of the standard error, see calibration_tolerances).
 struct calibration_options {
-  double ratio_min = 0.1;          ///< the searched range of r = SD/Av
-  double ratio_max = 3.0;
+  double ratio_min = 0.1;          ///< lower end of the searched range of r = SD/Av
+  double ratio_max = 3.0;          ///< upper end of the searched range of r = SD/Av
   std::size_t scan_points = 4;     ///< r values log-spaced over the range, evaluated first (>= 2: the ends)
   double initial_mean = 500e3;     ///< Av of the search of r (Pa): the paper's tentative Av
   std::size_t tests = 300;         ///< tests per evaluation
@@ -80,11 +81,12 @@ struct calibration_options {
   double m_tolerance = 0;          ///< |m(r)/m* - 1| accepted in the search of r (0: derived)
   double sigma0_tolerance = 0;     ///< |sigma_0(Av)/sigma_0* - 1| accepted in the scaling check (0: derived)
   double ratio_tolerance = 0;      ///< the search stops when the bracket of ln r is this narrow (0: the m tolerance)
-  std::size_t max_evaluations = 25;  ///< in all (the verification not counted)
+  std::size_t max_evaluations = 25;  ///< scan + search evaluations, all passes (not Av steps, not the check)
   std::size_t max_scale_iterations = 6;  ///< evaluations of the Av iteration per pass
   std::size_t max_passes = 3;      ///< r search + Av iteration, repeated while m drifts at the new Av
   double confidence = 0.90;        ///< of the reported bounds (pivotal tables: 0.8, 0.9, 0.95, 0.98)
 
+  /// Throws invalid_argument naming the first option out of its domain.
   void validate() const {
     require_positive("calibration: minimum SD/Av", ratio_min);
     require_positive("calibration: maximum SD/Av", ratio_max);
@@ -111,13 +113,17 @@ struct calibration_options {
     if (!level)
       throw invalid_argument(detail::cat("calibration: confidence must be 0.8, 0.9, 0.95 or 0.98, got ", confidence));
   }
+  /// The master seed of the verification: verify_seed, or seed + 1 when unset.
   std::uint64_t verification_seed() const noexcept { return verify_seed ? *verify_seed : seed + 1; }
+  /// The tests of the verification: verify_tests, or `tests` when 0.
   std::size_t verification_tests() const noexcept { return verify_tests ? verify_tests : tests; }
 };
 
 /// Asymptotic standard errors of a maximum-likelihood Weibull fit of n strengths (Thoman, Bain &
 /// Antle 1969): n Var(m_hat/m) -> 6/pi^2 = 0.608, n m^2 Var(ln sigma0_hat) -> 1.109.
+/// The relative standard error of m_hat, sqrt(6)/pi / sqrt(n).
 inline double relative_se_m(std::size_t n) { return std::sqrt(6.0) / std::numbers::pi / std::sqrt(double(n)); }
+/// The relative standard error of sigma0_hat at modulus m, sqrt(1.109) / (m sqrt(n)) (same source).
 inline double relative_se_sigma0(double m, std::size_t n) { return std::sqrt(1.109) / (m * std::sqrt(double(n))); }
 
 /// The tolerances used: the options' or, where 0, a quarter of the standard error of the estimate
@@ -131,6 +137,7 @@ struct calibration_tolerances {
   double sigma0 = 0;  ///< relative
   double ratio = 0;   ///< of ln r
 };
+/// The tolerances a calibration with options `o` uses for the target modulus `target_m`.
 inline calibration_tolerances tolerances_for(const calibration_options& o, double target_m) {
   calibration_tolerances t;
   t.m = o.m_tolerance > 0 ? o.m_tolerance : 0.25 * relative_se_m(o.tests);
@@ -141,6 +148,7 @@ inline calibration_tolerances tolerances_for(const calibration_options& o, doubl
 
 /// The phase an evaluation belongs to.
 enum class calibration_phase { scan, search, scale, verify };
+/// "scan", "search", "scale" or "verify".
 inline constexpr std::string_view name(calibration_phase p) noexcept {
   return p == calibration_phase::scan     ? "scan"
        : p == calibration_phase::search   ? "search"
@@ -152,28 +160,32 @@ inline constexpr std::string_view name(calibration_phase p) noexcept {
 template <std::floating_point T>
 struct calibration_evaluation {
   std::size_t number = 0;  ///< 1, 2, ... in the order they were asked for
-  calibration_phase phase = calibration_phase::scan;
-  std::size_t pass = 1;
-  T mean = T(0), sd = T(0);  ///< Pa
+  calibration_phase phase = calibration_phase::scan;  ///< the step of calibrate() that asked for it
+  std::size_t pass = 1;      ///< 1-based pass of the r search and Av iteration it belongs to
+  /// @var mean
+  /// Pa, Av: the mean of the normal law N(Av, SD) whose rectification gives the bond strengths.
+  T mean = T(0), sd = T(0);  ///< Pa, SD: the standard deviation of that normal law
   T ratio = T(0);            ///< SD/Av
-  std::uint64_t seed = 0;
-  std::size_t tests = 0;
+  std::uint64_t seed = 0;    ///< master seed given to the model
+  std::size_t tests = 0;     ///< tests asked of the model
   std::size_t n_fitted = 0;  ///< strengths > 0
   std::size_t n_zero = 0;    ///< tests that carried no force
   std::size_t capped = 0;    ///< tests the model says ended at a cap, not by breaking (their sigma is a lower bound)
-  stats::weibull_fit<T> fit;
-  stats::weibull_bounds<T> bounds;
+  stats::weibull_fit<T> fit;        ///< maximum-likelihood Weibull fit of the n_fitted strengths
+  stats::weibull_bounds<T> bounds;  ///< pivotal bounds of the fit at calibration_options::confidence
   bool reused = false;       ///< the model read it back (a resumed campaign)
   bool cached = false;       ///< asked for before in this calibration (no model call)
-  std::string location;
-  double wall_seconds = 0;
+  std::string location;      ///< where the model says the sample is (forward_sample::location)
+  double wall_seconds = 0;   ///< s, time of the model call (0 when cached)
 };
 
+/// How a calibration ended.
 enum class calibration_status {
-  converged,      // r and Av found within the tolerances
-  not_converged,  // the evaluation budget ran out or the curve jumps over the target: best point kept
-  unreachable,    // no r in the searched range gives the target m
+  converged,      ///< r and Av found within the tolerances
+  not_converged,  ///< the evaluation budget ran out or the curve jumps over the target: best point kept
+  unreachable,    ///< no r in the searched range gives the target m (or no Av the target sigma_0)
 };
+/// "converged", "not_converged" or "unreachable".
 inline constexpr std::string_view name(calibration_status s) noexcept {
   return s == calibration_status::converged ? "converged"
        : s == calibration_status::not_converged ? "not_converged"
@@ -183,20 +195,22 @@ inline constexpr std::string_view name(calibration_status s) noexcept {
 /// The result of calibrate().
 template <std::floating_point T>
 struct calibration_result {
-  calibration_status status = calibration_status::not_converged;
-  std::string message;
-  calibration_target<T> target;
-  calibration_tolerances tolerance;
+  calibration_status status = calibration_status::not_converged;  ///< how it ended
+  std::string message;               ///< the status explained, with the numbers
+  calibration_target<T> target;      ///< the target, as given
+  calibration_tolerances tolerance;  ///< the tolerances used (tolerances_for)
   T mean = std::numeric_limits<T>::quiet_NaN();   ///< Av (Pa)
   T sd = std::numeric_limits<T>::quiet_NaN();     ///< SD (Pa)
   T ratio = std::numeric_limits<T>::quiet_NaN();  ///< SD/Av
   // The search seeds' fit at (Av, SD): the last evaluation of the Av iteration.
-  T search_m = std::numeric_limits<T>::quiet_NaN();
-  T search_sigma0 = std::numeric_limits<T>::quiet_NaN();
+  T search_m = std::numeric_limits<T>::quiet_NaN();       ///< m of the search seeds' fit at (Av, SD)
+  T search_sigma0 = std::numeric_limits<T>::quiet_NaN();  ///< sigma_0 (Pa) of that fit
   // The achievable range of m over the evaluated r (the scan and the search), on the search seeds.
-  T achievable_m_low = std::numeric_limits<T>::quiet_NaN();
-  T achievable_m_high = std::numeric_limits<T>::quiet_NaN();
-  T ratio_min = T(0), ratio_max = T(0);
+  T achievable_m_low = std::numeric_limits<T>::quiet_NaN();   ///< least m over the evaluated r (last pass)
+  T achievable_m_high = std::numeric_limits<T>::quiet_NaN();  ///< largest m over the evaluated r (last pass)
+  /// @var ratio_min
+  /// Lower end of the searched range of SD/Av (calibration_options::ratio_min).
+  T ratio_min = T(0), ratio_max = T(0);  ///< upper end of the searched range of SD/Av
   bool monotone = true;  ///< m falls with r at every evaluated r
   std::vector<std::pair<T, T>> crossings;  ///< r brackets in which m(r) crosses the target (first pass)
   // The scaling check: sigma_0 proportional to Av at fixed r?
@@ -204,13 +218,16 @@ struct calibration_result {
   T scale_exponent = std::numeric_limits<T>::quiet_NaN();  ///< d ln sigma_0 / d ln Av measured (1: proportional)
   T first_scale_error = std::numeric_limits<T>::quiet_NaN();  ///< sigma_0(Av_1)/sigma_0* - 1 at the first rescaled Av
   std::size_t scale_iterations = 0; ///< evaluations of the Av iteration (last pass)
-  std::size_t passes = 0;
+  std::size_t passes = 0;           ///< passes made (at most calibration_options::max_passes)
   // The verification campaign on fresh seeds.
+  /// The verification on fresh seeds; empty without calibration_options::verify or without an Av.
   std::optional<calibration_evaluation<T>> verification;
-  bool m_in_bounds = false, sigma0_in_bounds = false;  ///< the target within the verification's bounds
+  /// @var m_in_bounds
+  /// The target m lies within the verification's bounds of m.
+  bool m_in_bounds = false, sigma0_in_bounds = false;  ///< target sigma_0 within the verification's
   std::vector<calibration_evaluation<T>> evaluations;  ///< every evaluation, in order (the verification last)
   std::size_t model_calls = 0;  ///< evaluations that called the model (not cached)
-  double wall_seconds = 0;
+  double wall_seconds = 0;      ///< s, the whole calibration
 };
 
 namespace detail {
@@ -252,7 +269,7 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
   const double m_star = static_cast<double>(target.m), s_star = static_cast<double>(target.sigma0);
 
   std::map<std::tuple<T, T, std::uint64_t, std::size_t>, calibration_evaluation<T>> cache;
-  std::size_t counted = 0;  // evaluations against the budget (search and Av iteration)
+  std::size_t counted = 0;  // evaluations against the budget: scan and search (the Av iteration has max_scale_iterations)
 
   // One evaluation: the model's strengths and their fit (cached by (Av, SD, seed, tests)).
   auto evaluate = [&](T mean, T sd, std::uint64_t seed, std::size_t tests, calibration_phase phase,
@@ -528,6 +545,7 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
   return finish();
 }
 
+/// calibrate() without an observer.
 template <std::floating_point T, class Model>
   requires ForwardModel<Model, T>
 calibration_result<T> calibrate(const calibration_target<T>& target, const calibration_options& opt, Model&& model) {

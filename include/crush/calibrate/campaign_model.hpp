@@ -30,6 +30,7 @@ class calibration_interrupted : public error {
 
 /// A null observer factory: no progress.
 struct no_campaign_progress {
+  /// The observer of an evaluation: one that observes nothing.
   null_campaign_observer operator()(std::size_t /*evaluation*/) const { return {}; }
 };
 
@@ -45,12 +46,14 @@ std::string shortest_text(T v) {
 
 /// A ForwardModel running DEM campaigns. `base` gives the threads, the draw mode, the convergence
 /// step, the interrupt flag, extra parameters and info; tests, seed, out and resume are set per
-/// evaluation. Evaluation (Av, SD, S) goes to `dir`/av<Av>_sd<SD>_seed<S> (the values' shortest
+/// evaluation. Evaluation (Av, SD, S) goes to `dir/av<Av>_sd<SD>_seed<S>` (the values' shortest
 /// text), always with resume: asking again reads it back (and a larger `tests` extends it).
 /// `progress(k)` makes the campaign observer of the k-th model call (e.g. a progress_line).
 template <std::floating_point T, class ProgressFactory = no_campaign_progress>
 class campaign_model {
  public:
+  /// Campaigns of `design` under `setup` with the options `base`, in subdirectories of `dir`
+  /// (created when first needed). Throws invalid_argument on an invalid setup or an empty `dir`.
   campaign_model(particle_design<T> design, test_setup<T> setup, campaign_options base, std::filesystem::path dir,
                  ProgressFactory progress = {})
       : design_(std::move(design)), setup_(std::move(setup)), base_(std::move(base)), dir_(std::move(dir)),
@@ -65,6 +68,10 @@ class campaign_model {
                    std::to_string(seed));
   }
 
+  /// Runs (or resumes, or reads back) the campaign of `tests` tests with master seed `seed` and
+  /// bond strengths rectified N(mean, sd) (Pa); returns the strengths sigma (Pa) in test order,
+  /// the tests that hit the displacement cap or step limit, and the directory. Throws
+  /// calibration_interrupted if the campaign stopped before all its tests were done.
   forward_sample<T> operator()(T mean, T sd, std::uint64_t seed, std::size_t tests) {
     const auto t0 = std::chrono::steady_clock::now();
     campaign_options o = base_;
@@ -97,7 +104,7 @@ class campaign_model {
     return s;
   }
 
-  std::size_t calls() const noexcept { return calls_; }
+  std::size_t calls() const noexcept { return calls_; }  ///< evaluations asked of the model so far
 
  private:
   particle_design<T> design_;

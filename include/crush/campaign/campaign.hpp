@@ -41,7 +41,7 @@ struct campaign_options {
   unsigned threads = 0;            ///< worker threads; 0: std::thread::hardware_concurrency()
   std::filesystem::path out;       ///< campaign directory; empty: nothing is written (no resume)
   bool resume = false;             ///< continue the campaign in `out` (same parameters), skipping finished tests
-  strength_draw draw = strength_draw::independent;
+  strength_draw draw = strength_draw::independent;  ///< how the two strengths of a bond are drawn
   std::size_t convergence_every = 50;  ///< checkpoints of the convergence table (the paper's Figs. 5, 10)
   double confidence = 0.90;            ///< of the bounds: 0.80, 0.90, 0.95 or 0.98 (pivotal tables)
   std::string distribution_label;      ///< identifies a strength law crush cannot describe itself
@@ -52,6 +52,8 @@ struct campaign_options {
   std::chrono::milliseconds poll_period{100};    ///< how often the interrupt and the progress are looked at
   bool write_outputs = true;           ///< summary.json, convergence.csv, survival.csv into `out`
 
+  /// Throws invalid_argument on 0 tests, convergence_every < 2, an unsupported confidence level
+  /// or resume without `out`.
   void validate() const {
     if (tests == 0) throw invalid_argument("campaign: the number of tests must be >= 1, got 0");
     if (convergence_every < 2)
@@ -69,8 +71,8 @@ struct campaign_options {
 template <std::floating_point T>
 struct campaign_result {
   std::vector<campaign_row<T>> rows;  ///< every finished test of index < tests, sorted by index
-  campaign_summary<T> summary;
-  resume_report resume;
+  campaign_summary<T> summary;        ///< Weibull fit, bounds, convergence table and sample statistics
+  resume_report resume;               ///< what opening `out` found (all zero without `out`)
   std::size_t new_tests = 0;          ///< tests finished in this run
   bool complete = false;              ///< all tests done
   bool interrupted = false;           ///< stopped by the interrupt flag, an observer or max_new_tests
@@ -126,6 +128,8 @@ campaign_row<T> make_campaign_row(std::uint64_t index, std::uint64_t seed, const
 template <std::floating_point T, StrengthModel M>
 class campaign_runner {
  public:
+  /// Validates `setup` and, when every test uses the same grain, packs it and prepares its test
+  /// once; throws invalid_argument on invalid inputs.
   campaign_runner(particle_design<T> design, M strengths, test_setup<T> setup, std::uint64_t master_seed,
                   strength_draw draw = strength_draw::independent)
       : design_(std::move(design)), strengths_(std::move(strengths)), setup_(std::move(setup)), seed_(master_seed),
@@ -139,12 +143,14 @@ class campaign_runner {
   const agglomerate<T>* shared_grain() const noexcept { return base_.get(); }
   /// The prepared test shared by all tests (nullptr when the grain changes from test to test).
   const configured_test<T>* shared_test() const noexcept { return prototype_.get(); }
-  std::uint64_t master_seed() const noexcept { return seed_; }
+  std::uint64_t master_seed() const noexcept { return seed_; }  ///< S, the seed of the whole campaign
 
   /// The per-thread job: runs test k and returns its row, or nothing if `abandon` was set
   /// while it ran.
   class worker {
    public:
+    /// Runs test `index` (packing, orientation, strengths, test) and returns its row, wall time,
+    /// thread and rank filled in; nullopt if abandoned.
     std::optional<campaign_row<T>> operator()(std::uint64_t index) {
       const auto t0 = std::chrono::steady_clock::now();
       const campaign_runner& r = *runner_;
@@ -214,6 +220,9 @@ class campaign_runner {
 template <std::floating_point T>
 class campaign_session {
  public:
+  /// Validates `opt`; with `opt.out`, opens the result store (creating, or resuming with the same
+  /// `params`, else throwing campaign_mismatch) and lists the tests still to do, at most
+  /// opt.max_new_tests of them when it is set.
   campaign_session(campaign_parameters params, const campaign_options& opt)
       : opt_(opt), params_(std::move(params)), t0_(std::chrono::steady_clock::now()) {
     opt_.validate();
@@ -234,14 +243,16 @@ class campaign_session {
     if (opt_.max_new_tests > 0 && pending_.size() > opt_.max_new_tests) pending_.resize(opt_.max_new_tests);
   }
 
-  const campaign_options& options() const noexcept { return opt_; }
-  const campaign_parameters& parameters() const noexcept { return params_; }
+  const campaign_options& options() const noexcept { return opt_; }         ///< the options, as given
+  const campaign_parameters& parameters() const noexcept { return params_; }  ///< what defines the results
   /// The tests this run has to do, ascending.
   const std::vector<std::uint64_t>& pending() const noexcept { return pending_; }
   /// Every row so far (read back first, then in completion order).
   const std::vector<campaign_row<T>>& rows() const noexcept { return rows_; }
+  /// What opening the directory found (all zero without an output directory).
   const resume_report& resume() const noexcept { return resume_; }
 
+  /// Where the run stands now, for observers, with `threads` threads on each of `ranks` ranks.
   campaign_progress progress(unsigned threads, unsigned ranks = 1) const {
     campaign_progress p;
     p.total = opt_.tests;

@@ -62,6 +62,7 @@ std::uint64_t grain_fingerprint(const agglomerate<T>& g) noexcept {
 template <std::floating_point T>
 class particle_design {
  public:
+  /// Packs a grain from packing options (the Shape is bound in); empty for a fixed grain.
   using packer_type = std::function<packing_result<T>(const packing_options<T>&)>;
 
   /// A bonded grain used as is (for instance read from CSV files); it must be connected.
@@ -137,11 +138,12 @@ class particle_design {
     return *this;
   }
 
-  bool is_packed() const noexcept { return static_cast<bool>(packer_); }
-  bool packs_per_test() const noexcept { return per_test_packing_; }
-  bool orients_per_test() const noexcept { return orientation_; }
+  bool is_packed() const noexcept { return static_cast<bool>(packer_); }  ///< made by a packing recipe
+  bool packs_per_test() const noexcept { return per_test_packing_; }  ///< new_packing_per_test is on
+  bool orients_per_test() const noexcept { return orientation_; }     ///< random_orientation is on
   /// True when every test uses the same grain (no per-test packing or orientation).
   bool same_grain_for_every_test() const noexcept { return !per_test_packing_ && !orientation_; }
+  /// The packing recipe (its seed packs the shared grain); default options for a fixed grain.
   const packing_options<T>& packing() const noexcept { return packing_; }
 
   /// The parameters that define the design (campaign.json, under "design.").

@@ -131,12 +131,14 @@ class campaign_parameters {
 
 // ---- descriptions of strength laws: what makes their draws ---------------------------------
 
+/// Records a rectified_normal law as `prefix.law` = "rectified_normal" and its parameters (mu, sigma).
 template <std::floating_point T>
 void describe_distribution(const rectified_normal<T>& d, campaign_parameters& p, const std::string& prefix) {
   p.set(prefix + ".law", "rectified_normal");
   p.set(prefix + ".mu", d.mu);
   p.set(prefix + ".sigma", d.sigma);
 }
+/// Records a truncated_normal law as `prefix.law` = "truncated_normal" and its parameters (mu, sigma, lower).
 template <std::floating_point T>
 void describe_distribution(const truncated_normal<T>& d, campaign_parameters& p, const std::string& prefix) {
   p.set(prefix + ".law", "truncated_normal");
@@ -144,29 +146,34 @@ void describe_distribution(const truncated_normal<T>& d, campaign_parameters& p,
   p.set(prefix + ".sigma", d.sigma);
   p.set(prefix + ".lower", d.lower);
 }
+/// Records a weibull law as `prefix.law` = "weibull" and its parameters (shape, scale).
 template <std::floating_point T>
 void describe_distribution(const weibull<T>& d, campaign_parameters& p, const std::string& prefix) {
   p.set(prefix + ".law", "weibull");
   p.set(prefix + ".shape", d.shape);
   p.set(prefix + ".scale", d.scale);
 }
+/// Records a uniform law as `prefix.law` = "uniform" and its parameters (lower, upper).
 template <std::floating_point T>
 void describe_distribution(const uniform<T>& d, campaign_parameters& p, const std::string& prefix) {
   p.set(prefix + ".law", "uniform");
   p.set(prefix + ".lower", d.lower);
   p.set(prefix + ".upper", d.upper);
 }
+/// Records a constant law as `prefix.law` = "constant" and its parameters (value).
 template <std::floating_point T>
 void describe_distribution(const constant<T>& d, campaign_parameters& p, const std::string& prefix) {
   p.set(prefix + ".law", "constant");
   p.set(prefix + ".value", d.value);
 }
+/// Records a lognormal law as `prefix.law` = "lognormal" and its parameters (mu, sigma).
 template <std::floating_point T>
 void describe_distribution(const lognormal<T>& d, campaign_parameters& p, const std::string& prefix) {
   p.set(prefix + ".law", "lognormal");
   p.set(prefix + ".mu", d.mu);
   p.set(prefix + ".sigma", d.sigma);
 }
+/// Records the law held by a variant (declared here so that the concept below sees it).
 template <class... Ds>
 void describe_distribution(const std::variant<Ds...>& v, campaign_parameters& p, const std::string& prefix);
 
@@ -270,6 +277,7 @@ void describe_setup(const test_setup<T>& s, campaign_parameters& p) {
   p.set("setup.dt_factor", t.dt_factor);
   p.set("setup.stop_drop", t.stop_drop);
   p.set("setup.split_fraction", t.split_fraction);
+  p.set("setup.post_peak_travel", t.post_peak_travel);
   p.set("setup.max_strain", t.max_strain);
   p.set("setup.diameter", t.diameter);
   p.set("setup.max_steps", t.max_steps);

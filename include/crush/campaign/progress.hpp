@@ -80,12 +80,15 @@ struct null_campaign_observer {};
 /// campaign starts no further test if any on_result returns control::stop.
 template <class... Os>
 struct campaign_observer_list {
-  std::tuple<Os&...> list;
+  std::tuple<Os&...> list;  ///< the observers, in call order
 
+  /// Calls on_start(p, done), or else on_start(p), of every observer that has one.
   template <class T>
   void on_start(const campaign_progress& p, std::span<const campaign_row<T>> done) {
     std::apply([&](auto&... o) { (detail::campaign_call_start(o, p, done), ...); }, list);
   }
+  /// Calls every observer's on_result (all of them, even after one asked to stop); control::stop
+  /// if any returned it.
   template <class T>
   control on_result(const campaign_row<T>& r, const campaign_progress& p) {
     bool stop = false;
@@ -93,9 +96,11 @@ struct campaign_observer_list {
                list);
     return stop ? control::stop : control::proceed;
   }
+  /// Calls on_poll(p) of every observer that has it.
   void on_poll(const campaign_progress& p) {
     std::apply([&](auto&... o) { (detail::campaign_call_poll(o, p), ...); }, list);
   }
+  /// Calls on_end(result) of every observer that has it.
   template <class R>
   void on_end(const R& result) {
     std::apply([&](auto&... o) { (detail::campaign_call_end(o, result), ...); }, list);
@@ -128,9 +133,12 @@ inline std::string format_duration(double s) {
 template <std::floating_point T>
 class progress_line {
  public:
+  /// Writes to `os` (which must outlive it), rewriting one line in place if `terminal`; `interval`
+  /// in s, negative for the default: 0.25 s on a terminal, 30 s otherwise.
   progress_line(std::ostream& os, bool terminal, double interval = -1)
       : os_(os), terminal_(terminal), interval_(interval >= 0 ? interval : (terminal ? 0.25 : 30.0)) {}
 
+  /// Takes the strengths of the resumed rows `done` and writes the opening line.
   void on_start(const campaign_progress& p, std::span<const campaign_row<T>> done) {
     for (const auto& r : done)
       if (r.index < p.total && r.sigma > T(0)) sigma_.push_back(r.sigma);
@@ -141,13 +149,16 @@ class progress_line {
     os_ << buf << '\n' << std::flush;
     last_ = clock::now();
   }
+  /// Adds the strength of `r` to the running fit; prints the line if `interval` has passed.
   void on_result(const campaign_row<T>& r, const campaign_progress& p) {
     if (r.index < p.total && r.sigma > T(0)) sigma_.push_back(r.sigma);
     maybe_print(p);
   }
+  /// On a terminal, refreshes the line if `interval` has passed (time and ETA move on).
   void on_poll(const campaign_progress& p) {
     if (terminal_) maybe_print(p);  // the elapsed time and ETA move on between results
   }
+  /// Prints the final line (with a newline), unless no result came or a log already shows it.
   template <class R>
   void on_end(const R&) {
     if (last_progress_ && (terminal_ || printed_done_ != last_progress_->new_done)) print(*last_progress_, true);

@@ -44,15 +44,15 @@ struct campaign_row {
   T peak_force = 0;             ///< N
   T sigma = 0;                  ///< Pa, F / d^2
   T displacement_at_peak = 0;   ///< m
-  std::size_t bonds_broken = 0;
-  std::size_t bonds_broken_tension = 0;
-  std::size_t bonds_broken_shear = 0;
-  std::size_t bonds_initial = 0;
-  std::size_t fragments = 0;
-  T largest_fragment_fraction = 0;
-  std::uint64_t steps = 0;
-  stop_reason reason = stop_reason::displacement_cap;
-  std::size_t n_spheres = 0;
+  std::size_t bonds_broken = 0;          ///< bonds broken by the end of the test
+  std::size_t bonds_broken_tension = 0;  ///< of which in tension
+  std::size_t bonds_broken_shear = 0;    ///< of which in shear
+  std::size_t bonds_initial = 0;         ///< bonds of the grain
+  std::size_t fragments = 0;             ///< connected components of intact bonds at the end
+  T largest_fragment_fraction = 0;       ///< mass fraction of the largest fragment
+  std::uint64_t steps = 0;               ///< time steps, or load steps of a quasi-static solver
+  stop_reason reason = stop_reason::displacement_cap;  ///< which stop rule ended the test
+  std::size_t n_spheres = 0;             ///< sub-spheres of the grain tested
   T diameter = 0;               ///< m, the d of sigma = F / d^2
   // Not in results.csv, whose rows must not depend on the run (timings.csv holds them):
   double wall_seconds = 0;      ///< s, the whole test (packing and set-up included)
@@ -329,6 +329,10 @@ struct resume_report {
 template <std::floating_point T>
 class result_store {
  public:
+  /// Opens (creating it if needed) and locks `dir`. A new directory gets campaign.json with
+  /// `params` and `info`; an existing campaign throws invalid_argument unless `resume`, and
+  /// campaign_mismatch if its parameters differ from `params`. The rows of results.csv are read
+  /// back and checked against `master_seed`; a half-written last line is cut off.
   result_store(std::filesystem::path dir, const campaign_parameters& params, const campaign_parameters& info,
                bool resume, std::uint64_t master_seed)
       : dir_(std::move(dir)) {
@@ -399,10 +403,10 @@ class result_store {
     timings_.open(timings);
   }
 
-  const std::filesystem::path& dir() const noexcept { return dir_; }
+  const std::filesystem::path& dir() const noexcept { return dir_; }  ///< the campaign directory
   /// The rows read back from results.csv (in file order).
   const std::vector<campaign_row<T>>& loaded() const noexcept { return rows_; }
-  const resume_report& report() const noexcept { return report_; }
+  const resume_report& report() const noexcept { return report_; }  ///< what opening the directory found
 
   /// Appends a finished test to results.csv and timings.csv, flushed.
   void append(const campaign_row<T>& r) {

@@ -28,33 +28,55 @@ namespace crush {
 /// The statistics of a campaign's strengths (sigma = F/d^2 of the tests 0 .. n_tests-1).
 template <std::floating_point T>
 struct campaign_summary {
-  static constexpr T nan = std::numeric_limits<T>::quiet_NaN();
+  static constexpr T nan = std::numeric_limits<T>::quiet_NaN();  ///< the "no value" of the fields below
 
   std::size_t n_tests = 0;     ///< tests of the campaign
   std::size_t n_done = 0;      ///< of them, finished
   bool complete = false;       ///< every test 0 .. n_tests-1 finished
   std::size_t n_fitted = 0;    ///< strengths in the fit (those > 0)
   std::size_t n_zero = 0;      ///< tests whose grain carried no force (sigma = 0: not a Weibull strength)
-  T confidence = T(0.9);
+  T confidence = T(0.9);       ///< level of the bounds (two-sided)
 
   std::optional<stats::weibull_fit<T>> fit;  ///< maximum likelihood; empty when it cannot be made
   std::string fit_error;                     ///< why there is no fit
   stats::weibull_bounds<T> bounds{};         ///< pivotal, at `confidence`
   T m_unbiased = nan;                        ///< b(n) m_hat (n >= 5)
-  T anderson_darling = nan;
+  T anderson_darling = nan;                  ///< A^2 of the fitted strengths against the fit
   stats::ks_result<T> ks{nan, nan};          ///< p-value for a fixed law: conservative for a fitted one
 
-  std::size_t convergence_every = 50;
+  std::size_t convergence_every = 50;  ///< checkpoint spacing of the convergence table, in tests
   std::vector<stats::running_point<T>> convergence;  ///< running fits of the first 50, 100, ... tests
-  std::size_t stabilised_at = 0;
-  bool stabilised = false;
+  std::size_t stabilised_at = 0;  ///< n* of the rule of stats::running_fit_result; 0 without a fit
+  bool stabilised = false;        ///< whether a checkpoint before the last one met the rule
 
-  // The sample (tests 0 .. n_tests-1 that finished).
-  T sigma_mean = nan, sigma_sd = nan, sigma_min = nan, sigma_max = nan;  ///< Pa
-  T peak_force_mean = nan;                                               ///< N
+  // The sample (tests 0 .. n_tests-1 that finished, zero strengths included); NaN or 0 when empty.
+  /// @var sigma_mean
+  /// Pa, mean strength.
+  /// @var sigma_sd
+  /// Pa, sample standard deviation of the strength (n - 1 divisor; 0 for one test).
+  /// @var sigma_min
+  /// Pa, smallest strength.
+  T sigma_mean = nan, sigma_sd = nan, sigma_min = nan, sigma_max = nan;  ///< Pa, largest strength
+  T peak_force_mean = nan;                                               ///< N, mean peak force
+  /// @var bonds_initial_mean
+  /// Mean number of bonds of the grains.
+  /// @var bonds_broken_mean
+  /// Mean number of broken bonds per test.
+  /// @var bonds_broken_tension_mean
+  /// Mean number of bonds broken in tension per test.
+  /// @var bonds_broken_shear_mean
+  /// Mean number of bonds broken in shear per test.
+  /// @var fragments_mean
+  /// Mean number of fragments at the end of a test.
+  /// @var largest_fragment_fraction_mean
+  /// Mean mass fraction of the largest fragment.
+  /// @var steps_mean
+  /// Mean number of loading steps per test.
+  /// @var n_spheres_mean
+  /// Mean number of sub-spheres of the grains.
   double bonds_initial_mean = 0, bonds_broken_mean = 0, bonds_broken_tension_mean = 0, bonds_broken_shear_mean = 0;
   double fragments_mean = 0, largest_fragment_fraction_mean = 0, steps_mean = 0, n_spheres_mean = 0;
-  std::vector<std::pair<std::string, std::size_t>> stop_reasons;
+  std::vector<std::pair<std::string, std::size_t>> stop_reasons;  ///< (to_string(reason), count) pairs
 
   // This run.
   double wall_seconds = 0;    ///< s, this run
@@ -62,8 +84,8 @@ struct campaign_summary {
   unsigned threads = 1;       ///< worker threads per rank
   unsigned ranks = 1;         ///< MPI ranks
   std::size_t new_tests = 0;  ///< tests run now
-  std::size_t resumed_tests = 0;
-  bool interrupted = false;
+  std::size_t resumed_tests = 0;  ///< tests read back from results.csv
+  bool interrupted = false;       ///< this run stopped before every test was done
 
   campaign_parameters parameters;  ///< what defines the results (campaign.json)
   campaign_parameters info;        ///< recorded, not compared

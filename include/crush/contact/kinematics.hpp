@@ -17,9 +17,15 @@ namespace crush {
 template <std::floating_point T>
 struct pair_kinematics {
   vec3<T> d;       ///< m, centre of sphere 2 minus centre of sphere 1
-  vec3<T> v1 /**< m/s, velocity of sphere 1 */, v2;  ///< m/s, velocity of sphere 2
-  vec3<T> w1 /**< rad/s, angular velocity of sphere 1 */, w2;  ///< rad/s, angular velocity of sphere 2
-  T r1 /**< m, radius of sphere 1 */, r2;  ///< m, radius of sphere 2
+  /// \var v1
+  /// m/s, velocity of sphere 1.
+  vec3<T> v1, v2;  ///< m/s, velocity of sphere 2
+  /// \var w1
+  /// rad/s, angular velocity of sphere 1.
+  vec3<T> w1, w2;  ///< rad/s, angular velocity of sphere 2
+  /// \var r1
+  /// m, radius of sphere 1.
+  T r1, r2;        ///< m, radius of sphere 2
   Eigen::Quaternion<T> q1 = Eigen::Quaternion<T>::Identity();  ///< sphere 1's orientation (laws with moments)
   Eigen::Quaternion<T> q2 = Eigen::Quaternion<T>::Identity();  ///< sphere 2's orientation (laws with moments)
 };
@@ -34,7 +40,9 @@ struct pair_geometry {
   vec3<T> orthonormal_axis;  ///< old normal x new normal (YADE ScGeom::precompute)
   vec3<T> twist_axis;        ///< dt/2 (n_old . (w1 + w2)) n_old
   vec3<T> shear_increment;   ///< m, tangential relative displacement of 2 w.r.t. 1 over dt
-  T arm1 /**< m, r1 - overlap/2 */, arm2;  ///< m, r2 - overlap/2 (centre-to-contact-point distances)
+  /// \var arm1
+  /// m, r1 - overlap/2: distance of the centre of sphere 1 to the contact point.
+  T arm1, arm2;              ///< m, r2 - overlap/2: distance of the centre of sphere 2 to the contact point
   vec3<T> relative_velocity; ///< m/s, YADE's incident velocity v12 (before removing its normal part)
 };
 

@@ -47,10 +47,22 @@ struct parallel_bond {
   /// Per-bond constants: beam radius R = lambda min(R1, R2), area A = pi R^2, moment of inertia
   /// I = pi R^4 / 4 and polar moment J = 2 I.
   struct bond_type {
-    T kn_bar = 0 /**< Pa/m, normal */, ks_bar = 0;   ///< Pa/m, shear stiffness per unit area (P&C Eq. 8-9)
-    T area = 0 /**< m^2, A */, inertia = 0 /**< m^4, I */, polar = 0 /**< m^4, J */, radius = 0;  ///< m, R
-    T sigma_c = 0 /**< Pa, tensile strength */, tau_c = 0;   ///< Pa, shear strength
-    T kn = 0 /**< N/m, normal */, ks = 0;           ///< N/m, shear stiffness of the parallel linear contact
+    /// \var kn_bar
+    /// Pa/m, normal stiffness per unit area of the beam.
+    T kn_bar = 0, ks_bar = 0;   ///< Pa/m, shear stiffness per unit area (P&C Eq. 8-9)
+    /// \var area
+    /// m^2, cross-section A of the beam.
+    /// \var inertia
+    /// m^4, moment of inertia I of the cross-section.
+    /// \var polar
+    /// m^4, polar moment J of the cross-section.
+    T area = 0, inertia = 0, polar = 0, radius = 0;  ///< m, beam radius R
+    /// \var sigma_c
+    /// Pa, tensile strength of the beam.
+    T sigma_c = 0, tau_c = 0;   ///< Pa, shear strength of the beam
+    /// \var kn
+    /// N/m, normal stiffness of the parallel linear contact.
+    T kn = 0, ks = 0;           ///< N/m, shear stiffness of the parallel linear contact
   };
 
   /// Per-bond history.

@@ -29,7 +29,7 @@ template <std::floating_point T, bool Moments = false>
 struct yade_cohesive {
   using value_type = T;  ///< the floating-point type of the law
   static constexpr bool has_moments = Moments;  ///< the bond exerts bending and twisting moments
-  static constexpr bool needs_orientation = Moments;  ///< step() reads the orientations q1, q2
+  static constexpr bool needs_orientation = Moments;  ///< step() reads pair_kinematics::q1, q2
   /// The law's identifier, for printing.
   static constexpr const char* name = Moments ? "yade_cohesive_moments" : "yade_cohesive";
 

@@ -28,6 +28,7 @@ void write_spheres_csv(std::ostream& os, const agglomerate<T>& a) {
     os << a.centres[i][0] << ',' << a.centres[i][1] << ',' << a.centres[i][2] << ',' << a.radii[i] << '\n';
 }
 
+/// Writes the sphere file `path` (x,y,z,r; exact digits); throws crush::error if it cannot be written.
 template <std::floating_point T>
 void write_spheres_csv(const std::string& path, const agglomerate<T>& a) {
   write_file(path, [&](std::ostream& os) { write_spheres_csv(os, a); });
@@ -65,6 +66,7 @@ agglomerate<T> read_spheres_csv(const csv_table& t) {
   return a;
 }
 
+/// Reads the sphere file `path`; a malformed line throws crush::input_error naming the file, line and column.
 template <std::floating_point T>
 agglomerate<T> read_spheres_csv(const std::string& path) {
   return read_spheres_csv<T>(read_csv_file(path));
@@ -94,6 +96,7 @@ void write_bonds_csv(std::ostream& os, const agglomerate<T>& a, const bond_stren
   }
 }
 
+/// Writes the bond file `path` (i,j,length, and the strengths if given).
 template <std::floating_point T>
 void write_bonds_csv(const std::string& path, const agglomerate<T>& a, const bond_strengths<T>* strengths = nullptr) {
   write_file(path, [&](std::ostream& os) { write_bonds_csv(os, a, strengths); });
@@ -198,6 +201,7 @@ bond_table<T> read_bonds_csv(const csv_table& t, agglomerate<T>& a) {
   return out;
 }
 
+/// Reads the bond file `path` into `a`; returns the strengths it holds, if any.
 template <std::floating_point T>
 bond_table<T> read_bonds_csv(const std::string& path, agglomerate<T>& a) {
   return read_bonds_csv<T>(read_csv_file(path), a);

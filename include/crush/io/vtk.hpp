@@ -87,6 +87,7 @@ void write_vtp(std::ostream& os, const agglomerate<T>& a, const vtp_state& state
         "</VTKFile>\n";
 }
 
+/// Writes the VTK PolyData file `path` (spheres and intact bonds) for ParaView.
 template <std::floating_point T>
 void write_vtp(const std::string& path, const agglomerate<T>& a, const vtp_state& state = {}) {
   write_file(path, [&](std::ostream& os) { write_vtp(os, a, state); });

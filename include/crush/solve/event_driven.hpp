@@ -36,26 +36,26 @@ namespace crush {
 
 /// What a broken bond becomes in the linear model.
 enum class broken_bond_rule {
-  contact,  // a frictionless unilateral contact kn between the two spheres, as YADE's pair after a
-            // break (friction left out): after a shear break it keeps the bond's force-free
-            // reference until it first opens (YADE CohFrictPhys keeps unp); after a tension break,
-            // or once opened, it closes when the spheres touch again (YADE's new contact), at the
-            // bond's reference for pairs bonded while overlapping
-  removed,  // nothing: the pair no longer interacts (plain sequentially linear analysis)
+  contact,  ///< a frictionless unilateral contact kn between the two spheres, as YADE's pair after a
+            ///< break (friction left out): after a shear break it keeps the bond's force-free
+            ///< reference until it first opens (YADE CohFrictPhys keeps unp); after a tension break,
+            ///< or once opened, it closes when the spheres touch again (YADE's new contact), at the
+            ///< bond's reference for pairs bonded while overlapping
+  removed,  ///< nothing: the pair no longer interacts (plain sequentially linear analysis)
 };
 
 /// Which bonds break at once at a fixed displacement.
 enum class avalanche_rule {
-  most_overloaded,  // one at a time, the most overloaded first, re-solving after each (Rots 2008)
-  all_overloaded,   // every bond that fails at the event, and then every overloaded bond, at once
-                    // (what one step of the explicit solver does); far fewer solves for the flaws
+  most_overloaded,  ///< one at a time, the most overloaded first, re-solving after each (Rots 2008)
+  all_overloaded,   ///< every bond that fails at the event, and then every overloaded bond, at once
+                    ///< (what one step of the explicit solver does); far fewer solves for the flaws
 };
 
 /// How the factorisation follows the changes of the network.
 enum class factor_update {
-  low_rank,     // rank-1 updates and downdates of the factor (Gill et al. 1974), refactorised
-                // only when a residual check fails or an update touches a pinned unknown
-  refactorize,  // a new numeric factorisation after every change (the reference)
+  low_rank,     ///< rank-1 updates and downdates of the factor (Gill et al. 1974), refactorised
+                ///< only when a residual check fails or an update touches a pinned unknown
+  refactorize,  ///< a new numeric factorisation after every change (the reference)
 };
 
 /// Settings of the event-driven solver (the test's own settings are crush::test_options).
@@ -64,15 +64,16 @@ struct event_options {
   bool moments = false;                 ///< YADE's bending and twisting springs kr = ktw = alpha ks R1 R2
   T alpha_kr = T(2);                    ///< YADE alphaKr
   T alpha_ktw = T(2);                   ///< YADE alphaKtw
-  broken_bond_rule broken = broken_bond_rule::removed;
-  avalanche_rule avalanche = avalanche_rule::most_overloaded;
-  factor_update update = factor_update::low_rank;
+  broken_bond_rule broken = broken_bond_rule::removed;         ///< what a broken bond becomes
+  avalanche_rule avalanche = avalanche_rule::most_overloaded;  ///< which bonds break at once
+  factor_update update = factor_update::low_rank;              ///< how the factorisation follows changes
   std::uint64_t refactor_every = 1000;  ///< low_rank: at most this many modifications per factor
   T pivot_tolerance = T(0);             ///< 0: sqrt(u) (see sparse_ldlt and docs/event-driven.md)
   T stiffness_tolerance = T(0);         ///< 0: sqrt(u); platen stiffness below it x kp is zero
   bool throw_on_mechanism = false;      ///< throw crush::mechanism_error instead of stopping
   T max_free_travel = T(0);             ///< m of platen travel at zero stiffness (seating); 0: min radius
 
+  /// Throws crush::invalid_argument if a setting is out of range.
   void validate() const {
     require_non_negative("alpha_kr", alpha_kr);
     require_non_negative("alpha_ktw", alpha_ktw);
@@ -87,7 +88,7 @@ struct event_options {
 /// What one event-driven test cost and met, beyond crush::test_result.
 struct event_stats {
   std::uint64_t events = 0;           ///< load steps that ended at an event (a failure or a contact change)
-  std::uint64_t breaks = 0;
+  std::uint64_t breaks = 0;           ///< bonds broken
   std::uint64_t contact_changes = 0;  ///< platen contacts and compression springs joining or leaving
   std::uint64_t settle_flips = 0;     ///< of which at a fixed displacement, after a break
   std::uint64_t pair_changes = 0;     ///< of which compression springs
@@ -99,6 +100,14 @@ struct event_stats {
   std::uint64_t unpinned = 0;         ///< pinned unknowns brought back (no longer floppy)
   std::uint64_t unpin_rounds = 0;     ///< residual checks mended by bringing pinned unknowns back
   std::size_t pinned_max = 0;         ///< most unknowns pinned at once (null pivots: floppy modes)
+  /// @var factor_seconds
+  /// s of wall-clock time in numeric factorisations.
+  /// @var update_seconds
+  /// s in low-rank modifications of the factor and in bringing pinned unknowns back.
+  /// @var solve_seconds
+  /// s in linear solves and their residual checks.
+  /// @var scan_seconds
+  /// s in searching for the next event (load factor to the next failure or contact change).
   double factor_seconds = 0, update_seconds = 0, solve_seconds = 0, scan_seconds = 0;
   std::string mechanism;              ///< what became floppy, when the test ended as a mechanism
 };
@@ -106,8 +115,8 @@ struct event_stats {
 /// The result of an event-driven test: the fixture's result and the solver's statistics.
 template <std::floating_point T>
 struct event_result {
-  test_result<T> test;
-  event_stats stats;
+  test_result<T> test;  ///< what every diametral test reports
+  event_stats stats;    ///< the solver's counters and timings
 };
 
 /// The sub-spheres as observers see them (the shape of scene::particles() that recorders use).
@@ -117,8 +126,9 @@ struct event_particles {
   std::vector<vec3<T>> u;         ///< m, displacements
   std::vector<vec3<T>> rotation;  ///< rad, small rotations
   std::vector<T> radius;          ///< m
-  std::size_t size() const noexcept { return x0.size(); }
-  vec3<T> position(std::size_t s) const noexcept { return x0[s] + u[s]; }
+  std::size_t size() const noexcept { return x0.size(); }  ///< number of sub-spheres
+  vec3<T> position(std::size_t s) const noexcept { return x0[s] + u[s]; }  ///< m, centre of sphere s
+  /// Centre of sphere j minus centre of sphere i (m).
   vec3<T> separation(std::size_t i, std::size_t j) const noexcept { return (x0[j] - x0[i]) + (u[j] - u[i]); }
 };
 
@@ -133,9 +143,11 @@ class event_driven_test {
   using index = typename sparse_ldlt<T>::index;
 
  public:
-  using value_type = T;
-  using criterion_type = Criterion;
+  using value_type = T;              ///< scalar type
+  using criterion_type = Criterion;  ///< failure criterion of the bonds
 
+  /// Sets up the test of `grain` with sub-spheres of material `spheres` between platens of
+  /// Young's modulus `platen_young` (Pa); throws crush::invalid_argument on invalid input.
   event_driven_test(const agglomerate<T>& grain, const material<T>& spheres, T platen_young,
                     test_options<T> opts = {}, Criterion crit = {}, event_options<T> ev = {})
       : grain_(grain), spheres_(spheres), platen_young_(platen_young), opts_(opts), crit_(crit), ev_(ev) {
@@ -172,27 +184,35 @@ class event_driven_test {
     return r.go();
   }
 
+  /// The d of strain and sigma (m): test_options::diameter, else the grain's, else the platen gap.
   T diameter() const noexcept { return diameter_; }
-  const agglomerate<T>& grain() const noexcept { return grain_; }
-  const test_options<T>& options() const noexcept { return opts_; }
-  const event_options<T>& solver_options() const noexcept { return ev_; }
+  const agglomerate<T>& grain() const noexcept { return grain_; }  ///< the grain tested (a copy)
+  const test_options<T>& options() const noexcept { return opts_; }  ///< the test's settings
+  const event_options<T>& solver_options() const noexcept { return ev_; }  ///< the solver's settings
+  /// Unknowns of the linear system: 6 per sub-sphere.
   std::size_t unknowns() const noexcept { return 6 * grain_.size(); }
+  /// Entries of the initial factor's L below the diagonal.
   std::size_t factor_nonzeros() const noexcept { return start_.factor.factor_nonzeros(); }
+  /// Entries of the stiffness matrix's upper-triangle pattern.
   std::size_t matrix_nonzeros() const noexcept { return start_.ax.size(); }
+  /// Unknowns pinned (floppy modes) in the initial factorisation.
   std::size_t pinned_at_start() const noexcept { return start_.factor.pinned_count(); }
+  /// Relative null-pivot tolerance in use (event_options::pivot_tolerance, else sqrt(u)).
   T pivot_tolerance() const noexcept { return pivot_tol_; }
+  /// Relative residual every solve must meet, sqrt(u) (a normwise backward error).
   T residual_tolerance() const noexcept { return resid_tol_; }
   /// Top-platen stiffness dF/dD of the intact network at the start (N/m).
   T initial_stiffness() const noexcept { return k_start_; }
-  /// Seconds the constructor spent on the ordering and symbolic analysis, and on the first
-  /// numeric factorisation.
+  /// Seconds the constructor spent on the ordering and symbolic analysis.
   double analysis_seconds() const noexcept { return analysis_seconds_; }
+  /// Seconds the constructor spent on the first numeric factorisation.
   double factorization_seconds() const noexcept { return factor_seconds_; }
-  /// For benchmarks and diagnostics: the factor of the intact network with its first contacts,
-  /// the matrix it factorises (values in the factor's upper-triangle pattern) and the reference
-  /// magnitudes of the unknowns that the null-pivot test uses.
+  /// For benchmarks and diagnostics: the factor of the intact network with its first contacts.
   const sparse_ldlt<T>& initial_factor() const noexcept { return start_.factor; }
+  /// The matrix initial_factor() factorises (N/m; values in the factor's upper-triangle pattern).
   const std::vector<T>& initial_matrix() const noexcept { return start_.ax; }
+  /// The reference magnitude of each unknown that the null-pivot test uses (its diagonal with
+  /// every spring present, N/m).
   const std::vector<T>& unknown_scales() const noexcept { return scale_; }
   /// The first of the six unknowns (u_x, u_y, u_z, R theta_x, R theta_y, R theta_z) of a sub-sphere
   /// in the factor's (fill-reducing) order.
@@ -397,6 +417,7 @@ class event_driven_test {
   /// The observers' view of the solver state ("scene" in on_start/on_step/on_end).
   class state_view {
    public:
+    /// The sub-spheres at the current state (rebuilt when the state has changed since the last call).
     const event_particles<T>& particles() const {
       if (stamp_ != *version_) {
         owner_->fill_particles(*w_, parts_);
@@ -404,18 +425,23 @@ class event_driven_test {
       }
       return parts_;
     }
+    /// Intact state of every original bond (1 while intact).
     const std::vector<std::uint8_t>& bond_intact_mask() const noexcept { return w_->intact_mask; }
-    T kinetic_energy() const noexcept { return T(0); }  // quasi-static: no motion
+    T kinetic_energy() const noexcept { return T(0); }  ///< J; always 0 (quasi-static: no motion)
+    /// Elastic energy of the bonds, closed contacts and platen springs (J).
     T elastic_energy() const { return owner_->elastic_energy(*w_); }
-    T displacement() const noexcept { return w_->D; }
-    T force_top() const { return owner_->force_top(*w_); }
-    T force_bottom() const { return owner_->force_bottom(*w_); }
-    std::size_t bonds_intact() const noexcept { return w_->intact; }
+    T displacement() const noexcept { return w_->D; }  ///< m, top platen travel (> 0 compresses)
+    T force_top() const { return owner_->force_top(*w_); }  ///< N, force on the top platen
+    T force_bottom() const { return owner_->force_bottom(*w_); }  ///< N, force on the bottom platen
+    std::size_t bonds_intact() const noexcept { return w_->intact; }  ///< bonds not yet broken
+    /// Sub-spheres in the top platen's active set of contacts.
     std::size_t contacts_top() const noexcept { return owner_->contacts(w_->top_on); }
+    /// Sub-spheres in the bottom platen's active set of contacts.
     std::size_t contacts_bottom() const noexcept { return owner_->contacts(w_->bottom_on); }
+    /// Bonds of the agglomerate.
     std::size_t bond_count_initial() const noexcept { return owner_->grain_.bond_count(); }
 
-    // Made by the solver; `version` changes whenever the state does.
+    /// Made by the solver; `version` changes whenever the state does.
     state_view(const event_driven_test* o, const work* w, const std::uint64_t* version)
         : owner_(o), w_(w), version_(version) {}
 

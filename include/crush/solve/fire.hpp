@@ -136,18 +136,15 @@ struct fire_relaxation {
     for (std::size_t s = 0; s < n; ++s)
       for (int k = 0; k < 3; ++k) du_[3 * s + static_cast<std::size_t>(k)] = static_cast<double>(p.u[s][k] - u_start[s][k]);
     if constexpr (Scene::features.rotations) {
+      // theta_ holds the rotation of the relaxations only; the predictor's own rotation was
+      // applied before theta_ was reset, so the next predictor's increment is theta_ as it is.
       dtheta_ = theta_;
-      if (options.extrapolate && dtheta_.size() == 3 * n && du_.size() == 3 * n) {
-        // theta_ holds the rotation of the relaxations only; the predictor's own rotation was
-        // the previous dtheta_, which the next predictor must include again: nothing to add,
-        // since the predictor's rotation was applied before theta_ was reset.
-      }
     }
     scene.advance_step_counter();
   }
 
   /// Called once before the first load step: validates the options and turns breakage off (the
-  /// solver turns it on only to test the bonds at equilibrium).
+  /// solver turns it on only to test the bonds at equilibrium and during dynamic avalanches).
   template <class Scene>
   void start(Scene& scene, typename Scene::value_type) {
     options.validate();

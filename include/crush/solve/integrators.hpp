@@ -68,7 +68,7 @@ struct no_damping {
 /// acceleration component is scaled by 1 - lambda sign(a v).
 struct cundall_damping {
   static constexpr const char* name = "cundall";          ///< damping name, for messages
-  double lambda = 0.2;                                    ///< dimensionless, meant in [0, 1) (not validated)
+  double lambda = 0.2;                                    ///< dimensionless, in [0, 1) (stability_limit checks)
   double coefficient() const noexcept { return lambda; }  ///< the damping coefficient lambda
 };
 

@@ -153,9 +153,9 @@ class sparse_ldlt {
   index size() const noexcept { return n_; }
   /// Entries of L below the diagonal (the pattern's fill included).
   std::size_t factor_nonzeros() const noexcept { return li_.size(); }
-  /// The multiply-adds of one numeric factorisation, sum over columns of (count of L's column)^2
-  /// (the left-looking up-looking LDL^T of Davis 2005 does that many): a cost model that depends
-  /// on the pattern only, never on a clock.
+  /// The multiply-adds of one numeric factorisation, the sum over L's columns of c (c + 1), c the
+  /// column's count (the up-looking LDL^T of Davis 2005 does about that many): a cost model that
+  /// depends on the pattern only, never on a clock.
   double factorization_work() const noexcept {
     double w = 0;
     for (const index c : lnz_) w += static_cast<double>(c) * static_cast<double>(c + 1);

@@ -27,8 +27,8 @@ namespace crush::stats {
 template <std::floating_point T>
 struct bootstrap_bounds_result : weibull_bounds<T> {
   T bias_factor = T(0);      ///< 1 / mean of m*/m over the resamples: b(n) for this estimator
-  std::size_t resamples = 0;
-  std::uint64_t seed = 0;
+  std::size_t resamples = 0;  ///< B, the number of simulated samples
+  std::uint64_t seed = 0;     ///< the seed of the resample streams (crush::make_stream(seed, k))
 };
 
 /// Bootstrap p-values of the fit-quality statistics, parameters re-estimated on every resample.
@@ -38,8 +38,8 @@ struct bootstrap_p_values_result {
   T ks_statistic = T(0);         ///< D of the data
   T anderson_darling_p = T(0);   ///< (1 + #{A*^2 >= A^2}) / (B + 1)
   T ks_p = T(0);                 ///< (1 + #{D* >= D}) / (B + 1)
-  std::size_t resamples = 0;
-  std::uint64_t seed = 0;
+  std::size_t resamples = 0;     ///< B, the number of simulated samples
+  std::uint64_t seed = 0;        ///< the seed of the resample streams (crush::make_stream(seed, k))
 };
 
 namespace detail {
@@ -122,6 +122,7 @@ bootstrap_bounds_result<T> bootstrap_bounds(std::span<const T> x, T level = T(0.
   return b;
 }
 
+/// bootstrap_bounds of a sample held in any RealSample.
 template <ConvertibleSample R, class E = mle_estimator>
   requires WeibullEstimator<E, sample_value_t<R>>
 bootstrap_bounds_result<sample_value_t<R>> bootstrap_bounds(const R& x, sample_value_t<R> level = 0.9,
@@ -163,6 +164,7 @@ bootstrap_p_values_result<T> bootstrap_p_values(std::span<const T> x, const weib
   return r;
 }
 
+/// bootstrap_p_values of a sample held in any RealSample.
 template <ConvertibleSample R, class E = mle_estimator>
   requires WeibullEstimator<E, sample_value_t<R>>
 bootstrap_p_values_result<sample_value_t<R>> bootstrap_p_values(const R& x, const weibull_fit<sample_value_t<R>>& fit,

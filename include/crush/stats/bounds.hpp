@@ -23,6 +23,7 @@ namespace crush::stats {
 /// How a set of bounds was obtained.
 enum class bounds_method { pivotal, wald, bootstrap };
 
+/// Short name for output: "pivotal", "wald" or "bootstrap".
 inline constexpr std::string_view name(bounds_method v) noexcept {
   return v == bounds_method::pivotal ? "pivotal" : v == bounds_method::wald ? "wald" : "bootstrap";
 }
@@ -30,10 +31,14 @@ inline constexpr std::string_view name(bounds_method v) noexcept {
 /// Two-sided confidence bounds at `level` for the modulus and the characteristic strength.
 template <std::floating_point T>
 struct weibull_bounds {
-  T level = T(0.9);
-  T m_low = T(0), m_high = T(0);
-  T sigma0_low = T(0), sigma0_high = T(0);  ///< unit of the data
-  bounds_method method = bounds_method::pivotal;
+  T level = T(0.9);  ///< two-sided confidence level, in (0, 1)
+  /// \var m_low
+  /// Lower bound of the Weibull modulus m.
+  T m_low = T(0), m_high = T(0);  ///< upper bound of m
+  /// \var sigma0_low
+  /// Lower bound of sigma0, unit of the data.
+  T sigma0_low = T(0), sigma0_high = T(0);  ///< upper bound of sigma0, unit of the data
+  bounds_method method = bounds_method::pivotal;  ///< how the bounds were obtained
 };
 
 /// The pivotal-quantity factors for a complete sample of size n at a confidence level:
@@ -41,11 +46,15 @@ struct weibull_bounds {
 /// m_hat ln(sigma0_hat/sigma0) has quantiles t_low and t_high; b makes b m_hat unbiased.
 template <std::floating_point T>
 struct pivotal_factors {
-  std::size_t n = 0;
-  T level = T(0);
+  std::size_t n = 0;  ///< sample size
+  T level = T(0);     ///< two-sided confidence level (0.80, 0.90, 0.95 or 0.98)
   T b = T(0);  ///< 0 where it is not tabulated (n < 5: E[m_hat] is infinite for n = 2)
-  T q_low = T(0), q_high = T(0);
-  T t_low = T(0), t_high = T(0);
+  /// \var q_low
+  /// The (1-level)/2 quantile of m_hat/m.
+  T q_low = T(0), q_high = T(0);  ///< the (1+level)/2 quantile of m_hat/m
+  /// \var t_low
+  /// The (1-level)/2 quantile of m_hat ln(sigma0_hat/sigma0).
+  T t_low = T(0), t_high = T(0);  ///< the (1+level)/2 quantile of m_hat ln(sigma0_hat/sigma0)
   bool tabulated = true;  ///< false: n beyond the table, from the fitted asymptotic formulas
 };
 
@@ -227,11 +236,13 @@ weibull_bounds<T> wald_bounds(std::span<const T> x, std::span<const bool> censor
   return detail::wald_from_covariance(f, observed_covariance(x, censored, f), level);
 }
 
+/// Wald bounds of a complete (uncensored) sample.
 template <std::floating_point T>
 weibull_bounds<T> wald_bounds(std::span<const T> x, const weibull_fit<T>& f, T level = T(0.9)) {
   return wald_bounds(x, std::span<const bool>{}, f, level);
 }
 
+/// Wald bounds of a complete sample held in any RealSample.
 template <ConvertibleSample R>
 weibull_bounds<sample_value_t<R>> wald_bounds(const R& x, const weibull_fit<sample_value_t<R>>& f,
                                               sample_value_t<R> level = sample_value_t<R>(0.9)) {

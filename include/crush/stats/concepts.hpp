@@ -49,6 +49,7 @@ concept CensoringFlags = std::ranges::sized_range<B> && std::ranges::input_range
 /// storage, otherwise a copy (std::vector<bool> packs its bits and has no such view).
 class flags_view {
  public:
+  /// Views `flags` if it is contiguous bool storage (it must then outlive this object); else copies them.
   template <CensoringFlags B>
   explicit flags_view(const B& flags) {
     if constexpr (std::convertible_to<const B&, std::span<const bool>>) {
@@ -60,6 +61,7 @@ class flags_view {
       view_ = std::span<const bool>(copy_.get(), i);
     }
   }
+  /// The flags, in the order of the range (true: censored).
   std::span<const bool> span() const noexcept { return view_; }
 
  private:

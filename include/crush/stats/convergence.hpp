@@ -20,8 +20,8 @@ namespace crush::stats {
 /// The fit of the first n tests.
 template <std::floating_point T>
 struct running_point {
-  std::size_t n = 0;
-  weibull_fit<T> fit;
+  std::size_t n = 0;  ///< number of tests in this fit: the first n values
+  weibull_fit<T> fit;  ///< maximum-likelihood fit of the first n values
   weibull_bounds<T> bounds;  ///< pivotal, at the running fit's level
   T m_unbiased = std::numeric_limits<T>::quiet_NaN();  ///< b(n) m_hat; NaN for n < 5 (not tabulated)
 };
@@ -29,7 +29,7 @@ struct running_point {
 /// Running fits and the stabilisation point.
 template <std::floating_point T>
 struct running_fit_result {
-  T level = T(0.9);
+  T level = T(0.9);  ///< confidence level of every point's bounds
   std::vector<running_point<T>> points;  ///< n = every, 2 every, ..., and the full sample
   /// The stabilisation rule: the smallest checkpoint n* such that at n* and at every later
   /// checkpoint both running estimates, m_hat(n) and sigma0_hat(n), lie inside the final
@@ -37,7 +37,7 @@ struct running_fit_result {
   /// at the chosen level. The last checkpoint always satisfies it; `stabilised` says whether an
   /// earlier one did.
   std::size_t stabilised_at = 0;
-  bool stabilised = false;
+  bool stabilised = false;  ///< true if a checkpoint before the last satisfies the rule
 };
 
 /// Maximum-likelihood fits of the first every, 2 every, ... values of x (in the order the tests
@@ -77,6 +77,7 @@ running_fit_result<T> running_fit(std::span<const T> x, std::size_t every = 50, 
   return r;
 }
 
+/// running_fit of a sample held in any RealSample.
 template <ConvertibleSample R>
 running_fit_result<sample_value_t<R>> running_fit(const R& x, std::size_t every = 50,
                                                   sample_value_t<R> level = sample_value_t<R>(0.9)) {

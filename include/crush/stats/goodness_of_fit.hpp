@@ -106,11 +106,13 @@ ks_result<T> kolmogorov_smirnov(std::span<const T> x, const weibull_fit<T>& f) {
   return r;
 }
 
+/// anderson_darling of a sample held in any RealSample.
 template <ConvertibleSample R>
 sample_value_t<R> anderson_darling(const R& x, const weibull_fit<sample_value_t<R>>& f) {
   return anderson_darling(as_sample(x), f);
 }
 
+/// kolmogorov_smirnov of a sample held in any RealSample.
 template <ConvertibleSample R>
 ks_result<sample_value_t<R>> kolmogorov_smirnov(const R& x, const weibull_fit<sample_value_t<R>>& f) {
   return kolmogorov_smirnov(as_sample(x), f);

@@ -80,12 +80,15 @@ weibull_fit<T> fit_weibull_ls(std::span<const T> x, plotting_position positions 
   return fit_weibull_ls(x, std::span<const bool>{}, positions, direction);
 }
 
+/// Least-squares Weibull fit of a complete sample held in any RealSample.
 template <ConvertibleSample R>
 weibull_fit<sample_value_t<R>> fit_weibull_ls(const R& x, plotting_position positions = plotting_position::hazen,
                                               regression_direction direction = regression_direction::y_on_x) {
   return fit_weibull_ls(as_sample(x), std::span<const bool>{}, positions, direction);
 }
 
+/// Least-squares Weibull fit of a right-censored sample held in any RealSample, with the flags in any
+/// CensoringFlags range (std::vector<bool> too).
 template <RealSample R, CensoringFlags B>
   requires(ConvertibleSample<R> || !std::convertible_to<const B&, std::span<const bool>>)
 weibull_fit<sample_value_t<R>> fit_weibull_ls(const R& x, const B& censored,
@@ -97,8 +100,9 @@ weibull_fit<sample_value_t<R>> fit_weibull_ls(const R& x, const B& censored,
 
 /// The least-squares estimator as a WeibullEstimator (for bootstrap_bounds and friends).
 struct ls_estimator {
-  plotting_position positions = plotting_position::hazen;
-  regression_direction direction = regression_direction::y_on_x;
+  plotting_position positions = plotting_position::hazen;  ///< plotting positions of the fits
+  regression_direction direction = regression_direction::y_on_x;  ///< regression direction of the fits
+  /// fit_weibull_ls of the complete sample x with these settings.
   template <std::floating_point T>
   weibull_fit<T> operator()(std::span<const T> x) const {
     return fit_weibull_ls(x, std::span<const bool>{}, positions, direction);

@@ -81,11 +81,14 @@ weibull_fit<T> fit_weibull_mle(std::span<const T> x) {
   return fit_weibull_mle(x, std::span<const bool>{});
 }
 
+/// Maximum-likelihood Weibull fit of a complete sample held in any RealSample.
 template <ConvertibleSample R>
 weibull_fit<sample_value_t<R>> fit_weibull_mle(const R& x) {
   return fit_weibull_mle(as_sample(x));
 }
 
+/// Maximum-likelihood Weibull fit of a right-censored sample held in any RealSample, with the flags in
+/// any CensoringFlags range (std::vector<bool> too).
 template <RealSample R, CensoringFlags B>
   requires(ConvertibleSample<R> || !std::convertible_to<const B&, std::span<const bool>>)
 weibull_fit<sample_value_t<R>> fit_weibull_mle(const R& x, const B& censored) {
@@ -95,6 +98,7 @@ weibull_fit<sample_value_t<R>> fit_weibull_mle(const R& x, const B& censored) {
 
 /// The maximum-likelihood estimator as a WeibullEstimator (for bootstrap_bounds and friends).
 struct mle_estimator {
+  /// fit_weibull_mle of the complete sample x.
   template <std::floating_point T>
   weibull_fit<T> operator()(std::span<const T> x) const {
     return fit_weibull_mle(x);

@@ -27,7 +27,7 @@ namespace crush::stats {
 template <std::floating_point T>
 struct size_group {
   T diameter = T(0);            ///< unit of the input diameters (m)
-  std::size_t n = 0;
+  std::size_t n = 0;            ///< number of values (tests) at this diameter, censored ones included
   weibull_fit<T> fit;           ///< m and sigma0* of this size alone
   weibull_bounds<T> bounds;     ///< pivotal for complete samples, Wald with censoring
   T log_sigma0_se = T(0);       ///< standard error of ln sigma0* (observed information)
@@ -36,20 +36,30 @@ struct size_group {
 /// The size-effect analysis of strengths measured at several diameters.
 template <std::floating_point T>
 struct size_effect_fit {
-  T level = T(0.9);
+  T level = T(0.9);  ///< confidence level of every bound
   T d0 = T(0);                       ///< reference diameter of the joint fit
   weibull_fit<T> joint;              ///< m and sigma0 at d0 of the paper's Eq. 2 (weights (d/d0)^3)
   weibull_bounds<T> joint_bounds;    ///< Wald, observed information of the weighted likelihood
   std::vector<size_group<T>> per_size;  ///< ascending diameter
   // Weighted least squares of ln sigma0* on ln d, weights 1/se(ln sigma0*)^2:
-  T slope = T(0), slope_se = T(0), slope_low = T(0), slope_high = T(0);
+  /// \var slope
+  /// Fitted slope of ln sigma0* against ln d.
+  /// \var slope_se
+  /// Standard error of `slope`.
+  /// \var slope_low
+  /// Lower bound of `slope` at `level` (normal quantile).
+  T slope = T(0), slope_se = T(0), slope_low = T(0), slope_high = T(0);  ///< upper bound of `slope`
   // Eq. 2 predicts slope = -3/m; from the joint fit and its bounds:
-  T expected_slope = T(0), expected_slope_low = T(0), expected_slope_high = T(0);
+  /// \var expected_slope
+  /// -3/m of the joint fit: the slope that the Weibull size effect predicts.
+  /// \var expected_slope_low
+  /// -3/m_low, with m_low the lower bound of the joint m.
+  T expected_slope = T(0), expected_slope_low = T(0), expected_slope_high = T(0);  ///< -3/m_high
   // Scatter of the per-size sigma0* about the line: chi^2 with k - 2 degrees of freedom
   // (NaN for two sizes, where the line passes through both points).
-  T line_chi_squared = std::numeric_limits<T>::quiet_NaN();
-  std::size_t line_dof = 0;
-  T line_p_value = std::numeric_limits<T>::quiet_NaN();
+  T line_chi_squared = std::numeric_limits<T>::quiet_NaN();  ///< chi^2 of the per-size sigma0* about the line
+  std::size_t line_dof = 0;  ///< its degrees of freedom, k - 2 for k diameters (0 for two)
+  T line_p_value = std::numeric_limits<T>::quiet_NaN();  ///< P(chi^2_dof >= line_chi_squared); NaN for two
 };
 
 namespace detail {

@@ -58,19 +58,22 @@ std::vector<survival_point<T>> survival_table(std::span<const T> x, std::span<co
   return out;
 }
 
+/// The survival table of a complete sample.
 template <std::floating_point T>
 std::vector<survival_point<T>> survival_table(std::span<const T> x, const weibull_fit<T>& fit,
                                               plotting_position positions = plotting_position::hazen) {
   return survival_table(x, std::span<const bool>{}, fit, positions);
 }
 
+/// The survival table of a complete sample held in any RealSample.
 template <ConvertibleSample R>
 std::vector<survival_point<sample_value_t<R>>> survival_table(const R& x, const weibull_fit<sample_value_t<R>>& fit,
                                                               plotting_position positions = plotting_position::hazen) {
   return survival_table(as_sample(x), std::span<const bool>{}, fit, positions);
 }
 
-/// The fitted survival curve at `points` strengths spaced geometrically from lo to hi.
+/// The fitted survival curve at `points` (>= 2) strengths spaced geometrically from lo to hi (both
+/// > 0, unit of the data): pairs (strength, survival probability).
 template <std::floating_point T>
 std::vector<std::pair<T, T>> fitted_survival_curve(const weibull_fit<T>& fit, T lo, T hi, std::size_t points = 100) {
   require_positive("curve lower end", lo);

@@ -22,23 +22,26 @@ enum class fit_method { maximum_likelihood, least_squares };
 
 /// Empirical failure probability of the i-th smallest of n values (i = 1..n), for the Weibull plot.
 enum class plotting_position {
-  hazen,        // (i - 0.5) / n: ASTM C1239, ISO 20501, EN 843-5
-  mean_rank,    // i / (n + 1): McDowell & Bolton (1998)
-  median_rank,  // (i - 0.3) / (n + 0.4): Bernard's approximation of the median rank
+  hazen,        ///< (i - 0.5) / n: ASTM C1239, ISO 20501, EN 843-5
+  mean_rank,    ///< i / (n + 1): McDowell & Bolton (1998)
+  median_rank,  ///< (i - 0.3) / (n + 0.4): Bernard's approximation of the median rank
 };
 
 /// Which variable the least-squares line on the Weibull plot is fitted to.
 enum class regression_direction {
-  y_on_x,  // ln(-ln(1 - F)) on ln(sigma): the usual Weibull-plot regression
-  x_on_y,  // ln(sigma) on ln(-ln(1 - F)): the ranks are the exact variable, the strengths the noisy one
+  y_on_x,  ///< ln(-ln(1 - F)) on ln(sigma): the usual Weibull-plot regression
+  x_on_y,  ///< ln(sigma) on ln(-ln(1 - F)): the ranks are the exact variable, the strengths the noisy one
 };
 
+/// Short name for output: "mle" or "ls".
 inline constexpr std::string_view name(fit_method v) noexcept {
   return v == fit_method::maximum_likelihood ? "mle" : "ls";
 }
+/// Short name for output: "hazen", "mean-rank" or "median-rank".
 inline constexpr std::string_view name(plotting_position v) noexcept {
   return v == plotting_position::hazen ? "hazen" : v == plotting_position::mean_rank ? "mean-rank" : "median-rank";
 }
+/// Short name for output: "y-on-x" or "x-on-y".
 inline constexpr std::string_view name(regression_direction v) noexcept {
   return v == regression_direction::y_on_x ? "y-on-x" : "x-on-y";
 }
@@ -46,18 +49,19 @@ inline constexpr std::string_view name(regression_direction v) noexcept {
 /// A two-parameter Weibull fit. The unit of sigma0 is the unit of the data (Pa for strengths).
 template <std::floating_point T>
 struct weibull_fit {
-  using value_type = T;
+  using value_type = T;  ///< the floating-point type of the data
   std::size_t n = 0;         ///< number of values, censored ones included
   std::size_t failures = 0;  ///< r: values that are failures (not censored)
   T m = T(0);                ///< Weibull modulus
   T sigma0 = T(0);           ///< characteristic strength: 1/e = 37 % survive it (unit of the data)
   T log_likelihood = T(0);   ///< at (m, sigma0); density in 1/(unit of the data)
-  fit_method method = fit_method::maximum_likelihood;
+  fit_method method = fit_method::maximum_likelihood;  ///< the estimator that made the fit
   // Least squares only (NaN / defaults for maximum likelihood):
-  T r_squared = std::numeric_limits<T>::quiet_NaN();
-  plotting_position positions = plotting_position::hazen;
-  regression_direction direction = regression_direction::y_on_x;
+  T r_squared = std::numeric_limits<T>::quiet_NaN();  ///< R^2 of the line on the Weibull plot (LS only)
+  plotting_position positions = plotting_position::hazen;  ///< plotting positions of the line (LS only)
+  regression_direction direction = regression_direction::y_on_x;  ///< regression direction (LS only)
 
+  /// The number of censored values, n - failures.
   std::size_t censored() const noexcept { return n - failures; }
 };
 

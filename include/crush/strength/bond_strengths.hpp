@@ -19,6 +19,7 @@ struct bond_strengths {
   std::vector<T> normal;  ///< N: tensile force at which the bond breaks (YADE normalAdhesion)
   std::vector<T> shear;   ///< N: shear force at which the bond breaks (YADE shearAdhesion)
 
+  /// The number of bonds (the size of `normal`).
   std::size_t size() const noexcept { return normal.size(); }
 
   /// Throws invalid_argument unless there is one finite, non-negative pair per bond.

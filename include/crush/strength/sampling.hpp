@@ -15,24 +15,27 @@ namespace crush {
 
 /// Area rules: the area (m^2) that turns a cohesion (Pa) into a strength (N) for a bond of radii r1, r2.
 struct yade_area {  // YADE: min(R1, R2)^2, no pi (DESIGN.md section 3)
+  /// YADE's rule min(r1, r2)^2 (m^2, no pi; DESIGN.md section 3).
   template <std::floating_point T>
   T operator()(T r1, T r2) const noexcept { return yade_bond_area(r1, r2); }
 };
 /// The cross-section of a parallel bond of radius min(R1, R2) (Potyondy & Cundall 2004).
 struct disc_area {
+  /// pi min(r1, r2)^2, m^2.
   template <std::floating_point T>
   T operator()(T r1, T r2) const noexcept { return std::numbers::pi_v<T> * yade_bond_area(r1, r2); }
 };
 /// The distributions are already forces (N).
 struct force_units {
+  /// Always 1: strengths are the distributions' draws.
   template <std::floating_point T>
   T operator()(T, T) const noexcept { return T(1); }
 };
 
 /// How the two strengths of a bond are drawn.
 enum class strength_draw {
-  independent,  // the paper: normal then shear, each from its own uniform
-  one_draw      // one uniform per bond through both quantiles (comonotone: a weak bond is weak in both)
+  independent,  ///< the paper: normal then shear, each from its own uniform
+  one_draw      ///< one uniform per bond through both quantiles (comonotone: a weak bond is weak in both)
 };
 
 namespace detail {

@@ -195,6 +195,9 @@ TEST_CASE("files: describe_setup knows every field of test_setup", "[campaign][f
   s.test.split_fraction = 0.7;
   CHECK(text(s) != text(base));
   s = base;
+  s.test.post_peak_travel = 0.02;
+  CHECK(text(s) != text(base));
+  s = base;
   s.test.break_flaws_at_onset = true;
   CHECK(text(s) != text(base));
   s = base;

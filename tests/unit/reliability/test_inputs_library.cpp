@@ -375,6 +375,24 @@ TEST_CASE("input: fire_options and test_setup", "[reliability][inputs][engine]")
   CHECK_THROWS_WITH(configured_test<double>(test::chain<double>(3, 1e-5), s), Contains("platen velocity"));
 }
 
+TEST_CASE("input: observers' sampling period", "[reliability][inputs][engine]") {
+  // Fixed here: every = 0 was a modulo by zero (undefined behaviour) at the first step. Refused at
+  // on_start, before any step, by the explicit fixture and the event solver alike.
+  const auto a = test::chain<double>(3, 1e-5);
+  const auto strengths = test::uniform_strengths(a.bond_count(), 1.0, 1.0);
+  const diametral_test<yade_scene<double>> t(a, {}, quick());
+  force_curve<double> curve;
+  curve.every = 0;
+  CHECK_THROWS_WITH(t.run(strengths, curve), Contains("force_curve: the sampling period 'every' must be >= 1 step, got 0"));
+  CHECK(curve.points.empty());
+  energy_recorder<double> energy;
+  energy.every = 0;
+  CHECK_THROWS_WITH(t.run(strengths, energy), Contains("energy_recorder: the sampling period 'every' must be >= 1 step, got 0"));
+  curve.every = 1;
+  CHECK_NOTHROW(t.run(strengths, curve));
+  CHECK(!curve.points.empty());
+}
+
 TEST_CASE("input: converge_rate", "[reliability][inputs][engine]") {
   // At least one strength sample; start velocity and tolerance finite > 0; 1 to 30 halvings;
   // an explicit solver (FIRE is rate-free).

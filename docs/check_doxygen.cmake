@@ -1,0 +1,18 @@
+# Runs Doxygen on the headers and fails if it wrote any warning (an undocumented public name, a
+# broken doc command). Called by the ctest test of docs/CMakeLists.txt.
+file(REMOVE ${LOG})
+execute_process(COMMAND ${DOXYGEN} ${DOXYFILE} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "doxygen failed (exit ${rc}): ${err}")
+endif()
+if(NOT EXISTS ${LOG})
+  message(FATAL_ERROR "doxygen wrote no warnings log at ${LOG}")
+endif()
+file(READ ${LOG} warnings)
+string(STRIP "${warnings}" warnings)
+if(NOT warnings STREQUAL "")
+  string(REGEX MATCHALL "\n" lines "${warnings}\n")
+  list(LENGTH lines n)
+  message(FATAL_ERROR "Doxygen: ${n} warning(s) (in ${LOG}):\n${warnings}")
+endif()
+message(STATUS "Doxygen: no warnings")
