@@ -175,21 +175,40 @@ struct yade_cohesive {
 
     if constexpr (Moments) {
       if (!s.cohesion_broken) {
-        // ScGeom6D::precomputeRotations (total form): the relative rotation since bonding, with
-        // the initial orientations the identity (scenes start unrotated).
-        Eigen::Quaternion<T> delta = k.q1 * k.q2.conjugate();
-        delta.normalize();
-        Eigen::AngleAxis<T> aa(delta);
-        T angle = aa.angle();
-        if (std::isnan(angle)) angle = T(0);
-        const T twist = angle * aa.axis().dot(g.normal);
-        const vec3<T> bending = angle * aa.axis() - twist * g.normal;
-        const vec3<T> moment = (b.ktw * twist) * g.normal + b.kr * bending;  // Mt + Mb
+        const relative_rotation rot = rotation_since_bonding(k, g.normal);
+        const vec3<T> moment = (b.ktw * rot.twist) * g.normal + b.kr * rot.bending;  // Mt + Mb
         r.torque1 -= moment;
         r.torque2 += moment;
       }
     }
     return r;
+  }
+
+  /// Energy of the bending and twisting springs (J), kr |bending|^2 / 2 + ktw twist^2 / 2; 0 once
+  /// the cohesion is lost. Only with moments; scene::elastic_energy adds it to elastic_energy().
+  static T rotational_energy(const bond_type& b, const state_type& s, const pair_kinematics<T>& k) noexcept
+    requires Moments
+  {
+    if (s.cohesion_broken) return T(0);
+    const relative_rotation rot = rotation_since_bonding(k, s.normal);
+    return T(0.5) * (b.kr * rot.bending.squaredNorm() + b.ktw * rot.twist * rot.twist);
+  }
+
+ private:
+  struct relative_rotation {
+    T twist;          // rad, about the normal
+    vec3<T> bending;  // rad, the rotation vector's part normal to the contact normal
+  };
+  // ScGeom6D::precomputeRotations (total form): the relative rotation since bonding, with the
+  // initial orientations the identity (scenes start unrotated), split about the unit normal n.
+  static relative_rotation rotation_since_bonding(const pair_kinematics<T>& k, const vec3<T>& n) noexcept {
+    Eigen::Quaternion<T> delta = k.q1 * k.q2.conjugate();
+    delta.normalize();
+    Eigen::AngleAxis<T> aa(delta);
+    T angle = aa.angle();
+    if (std::isnan(angle)) angle = T(0);
+    const T twist = angle * aa.axis().dot(n);
+    return {twist, angle * aa.axis() - twist * n};
   }
 };
 

@@ -323,13 +323,17 @@ class scene {
     return count;
   }
 
-  /// Total elastic energy in bonds, contacts and platen contacts (J).
+  /// Total elastic energy in bonds (their moment springs included), contacts and platen contacts (J).
   T elastic_energy() const {
     T e = T(0);
+    const sphere_view<T> sv = view();
     for (std::size_t b = 0; b < bonds_.size(); ++b) {
       const std::uint32_t i = bonds_.i(b), j = bonds_.j(b);
       const T ov = p_.radius[i] + p_.radius[j] - pair_distance(p_.separation(i, j));
       e += Bond::elastic_energy(bonds_.constants(b), bonds_.state(b), ov);
+      // Optional hook of a law with moment springs (yade_cohesive<T, true>): their energy.
+      if constexpr (requires { Bond::rotational_energy(bonds_.constants(b), bonds_.state(b), bonds_.kinematics(sv, b)); })
+        e += Bond::rotational_energy(bonds_.constants(b), bonds_.state(b), bonds_.kinematics(sv, b));
     }
     if constexpr (Features.unbonded_contacts) {
       for (std::size_t c = 0; c < ci_.size(); ++c) {

@@ -36,6 +36,11 @@ class yade_cohesive_batch_set {
   /// Bond b's reference separation x0[j] - x0[i] (m).
   vec3<T> d0(std::size_t b) const noexcept { return {d0x_[b], d0y_[b], d0z_[b]}; }
 
+  /// The pair kinematics of bond b from the spheres' current state.
+  pair_kinematics<T> kinematics(const sphere_view<T>& sv, std::size_t b) const noexcept {
+    return generic_bond_set<law>::make_kinematics(sv, i_[b], j_[b], d0(b));
+  }
+
   /// Bond b's constants, gathered from the arrays.
   bond_type constants(std::size_t b) const noexcept {
     bond_type c;

@@ -4,6 +4,7 @@
 
 #include <crush/solve/integrators.hpp>
 #include <crush/solve/scene.hpp>
+#include <crush/solve/time_step.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -127,4 +128,32 @@ TEST_CASE("Cundall damping follows YADE's rule and removes energy", "[engine][in
   const double e0 = s.kinetic_energy() + s.elastic_energy();
   for (int k = 0; k < 5000; ++k) lf.step(s, dt);
   CHECK(s.kinetic_energy() + s.elastic_energy() < 1e-6 * e0);
+}
+
+TEST_CASE("a spinning bonded pair with moment springs conserves energy (their energy counted)",
+          "[engine][integrator][moments]") {
+  // Sphere 1 spins about x (bending) and z (twist, the bond axis); without damping velocity Verlet
+  // conserves K + E to O((omega dt)^2) (the bound of the oscillator test above: (w dt)^2/4 per
+  // mode, 2.5e-3 at dt = 0.05 x 2/omega_max). Fixed here: elastic_energy() left out the bending
+  // and twisting springs, so K + E fell by the share of the spin energy they held (order 1).
+  constexpr scene_features rot{true, false, false, false};
+  using spin_scene = scene<double, rot, yade_cohesive<double, true>, unbreakable>;
+  spin_scene s(test::bonded_pair(r), test::uniform_strengths(1, 1.0, 1.0), {});
+  s.set_top_platen(1.0);
+  s.set_bottom_platen(-1.0);
+  s.particles().w[1] = vec3<double>(2.0, 0.0, 3.0);  // rad/s
+  velocity_verlet<no_damping> vv;
+  const double dt = 0.05 * stability_limit(s, vv, 0.0);
+  vv.start(s, dt);
+  const double e0 = s.kinetic_energy() + s.elastic_energy();
+  INFO("E0 = " << e0 << " J, elastic " << s.elastic_energy() << " J, dt " << dt << " s");
+  double worst = 0, most_stored = 0;
+  for (int k = 0; k < 4000; ++k) {
+    vv.step(s, dt);
+    worst = std::max(worst, std::abs(s.kinetic_energy() + s.elastic_energy() - e0) / e0);
+    most_stored = std::max(most_stored, s.elastic_energy() / e0);
+  }
+  CHECK(most_stored > 0.3);  // the springs held a large share of the energy at some time: not vacuous
+  INFO("worst relative energy error " << worst << ", largest stored share " << most_stored);
+  CHECK(worst < 2.5e-3);
 }
