@@ -13,7 +13,9 @@ function(crush_add_fuzzer name)
   target_link_libraries(${name} PRIVATE crush::crush)
   crush_target_warnings(${name})
   # Clang's -Wconversion implies -Wsign-conversion, and GCC's loop pragmas are unknown to it.
-  target_compile_options(${name} PRIVATE ${_crush_fuzz_flags} -g -Wno-sign-conversion -Wno-unknown-pragmas)
+  # -g1: line tables, enough for the sanitizers' stack traces; full debug info made the CLI
+  # target's build the slow part of the CI fuzz step (as in the sanitizer presets).
+  target_compile_options(${name} PRIVATE ${_crush_fuzz_flags} -g1 -Wno-sign-conversion -Wno-unknown-pragmas)
   target_link_options(${name} PRIVATE ${_crush_fuzz_flags})
 endfunction()
 

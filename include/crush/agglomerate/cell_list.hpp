@@ -2,6 +2,7 @@
 // pairs of points closer than a cutoff in O(N) (Allen & Tildesley, "Computer Simulation of Liquids", 5.3).
 #pragma once
 
+#include <crush/core/error.hpp>
 #include <crush/core/vec3.hpp>
 
 #include <algorithm>
@@ -19,8 +20,10 @@ namespace crush {
 template <std::floating_point T>
 class cell_list {
  public:
-  /// Bins `points` into cells of side at least `cell_size` (> 0).
+  /// Bins `points` into cells of side at least `cell_size`; throws crush::invalid_argument unless
+  /// it is finite and > 0 (0 never ended the grid search, NaN indexed outside the grid).
   void build(const std::vector<vec3<T>>& points, T cell_size) {
+    require_positive("cell list cell size", cell_size, "m");
     n_ = points.size();
     lo_ = vec3<T>::Constant(T(0));
     vec3<T> hi = lo_;

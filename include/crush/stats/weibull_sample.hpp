@@ -21,8 +21,11 @@ T sample_standard_weibull(Engine& engine) {
 
 /// One Weibull(m, sigma0) variate: sigma0 (-ln u)^(1/m), formed as sigma0 exp(ln(-ln u) / m) so
 /// that a small m (a huge spread) gives the representable result without overflow in between.
+/// Throws crush::invalid_argument unless m and sigma0 are finite and > 0.
 template <std::floating_point T, class Engine>
 T sample_weibull(Engine& engine, T m, T sigma0) {
+  require_positive("Weibull modulus m", m);
+  require_positive("Weibull sigma0", sigma0);
   return detail::scale_by_exp(sigma0, std::log(sample_standard_weibull<T>(engine)) / m);
 }
 

@@ -5,6 +5,7 @@
 #include "../engine/engine_fixtures.hpp"
 
 #include <crush/agglomerate/bonds.hpp>
+#include <crush/agglomerate/cell_list.hpp>
 #include <crush/agglomerate/connectivity.hpp>
 #include <crush/agglomerate/flaws.hpp>
 #include <crush/agglomerate/mesh_shape.hpp>
@@ -17,6 +18,7 @@
 #include <crush/fixture/diametral_test.hpp>
 #include <crush/fixture/rate_convergence.hpp>
 #include <crush/solve/time_step.hpp>
+#include <crush/stats/weibull_sample.hpp>
 #include <crush/strength/distributions.hpp>
 #include <crush/strength/sampling.hpp>
 
@@ -147,6 +149,19 @@ TEST_CASE("input: bond rules and detect_bonds", "[reliability][inputs][agglomera
   a.centres[2] = {0, 0, 2e-5};  // touching both
   detect_bonds(a, bond_rule<double>::interaction_factor(1.1));
   CHECK(a.bonds == std::vector<bond_pair>{{0, 2}, {1, 2}});
+  // The cell list under it: a cell size of 0 never ended its grid search, NaN indexed out of it.
+  cell_list<double> cells;
+  CHECK_THROWS_WITH(cells.build(a.centres, 0.0), Contains("cell list cell size must be finite and > 0, got 0 m"));
+  CHECK_THROWS_WITH(cells.build(a.centres, nan_d), Contains("cell list cell size must be finite and > 0, got nan m"));
+  CHECK_NOTHROW(cells.build(a.centres, 1e-5));
+}
+
+TEST_CASE("input: Weibull variates", "[reliability][inputs][stats]") {
+  // The one-value sampler checks its parameters as the span one does (m = 0 gave inf or NaN).
+  random_engine e = make_stream(1, 0);
+  CHECK_THROWS_WITH(stats::sample_weibull(e, 0.0, 1.0), Contains("Weibull modulus m must be finite and > 0, got 0"));
+  CHECK_THROWS_WITH(stats::sample_weibull(e, 2.0, -1.0), Contains("Weibull sigma0 must be finite and > 0, got -1"));
+  CHECK(stats::sample_weibull(e, 2.0, 1.0) > 0.0);
 }
 
 TEST_CASE("input: connectivity, omission, orientation and seat", "[reliability][inputs][agglomerate]") {
