@@ -40,6 +40,9 @@ printf '0,0,0,1\n3,0,0,1\n\0001,0\n' >"$corpus/fuzz_agglomerate_csv/no_header"
 cp tests/data/meshes/icosphere3_binary.stl "$corpus/fuzz_stl/"
 cp tests/data/meshes/icosphere2.obj "$corpus/fuzz_obj/"
 cp fuzz/seeds/cli/*.txt "$corpus/fuzz_cli/"
+# Inputs that once failed (regressions: each is run first, every time).
+cp fuzz/seeds/stl/* "$corpus/fuzz_stl/"
+cp fuzz/seeds/weibull/* "$corpus/fuzz_weibull/"
 /usr/bin/env python3 - "$corpus" <<'EOF'
 # Small meshes (a tetrahedron, a cube with quads and negative indices) and Weibull samples as
 # raw numbers: byte 0 the flags of fuzz_weibull.cpp, then little-endian doubles or floats.

@@ -6,6 +6,7 @@
 #include <crush/core/error.hpp>
 #include <crush/io/text.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -191,6 +192,23 @@ inline std::string slurp(const std::string& path) {
   return data;
 }
 
+/// The unit normal of triangle (a, b, c) for an STL facet, or 0 for a degenerate one. Computed in
+/// long double with the edges scaled by their largest component, so that vertices near the top of
+/// T's range (a float mesh at 1e30 m: the cross product is 1e61) give a finite normal, never NaN
+/// (which the reader refuses; found by fuzz_stl).
+template <std::floating_point T>
+vec3<T> facet_normal(const vec3<T>& a, const vec3<T>& b, const vec3<T>& c) {
+  using L = long double;
+  const Eigen::Matrix<L, 3, 1> e1 = b.template cast<L>() - a.template cast<L>();
+  const Eigen::Matrix<L, 3, 1> e2 = c.template cast<L>() - a.template cast<L>();
+  const L scale = std::max(e1.cwiseAbs().maxCoeff(), e2.cwiseAbs().maxCoeff());
+  if (!(scale > L(0)) || !std::isfinite(scale)) return vec3<T>::Zero();
+  const Eigen::Matrix<L, 3, 1> n = (e1 / scale).cross(e2 / scale);
+  const L len = n.norm();
+  if (!(len > L(0)) || !std::isfinite(len)) return vec3<T>::Zero();
+  return (n / len).template cast<T>();
+}
+
 }  // namespace detail
 
 /// Reads an STL surface from memory: binary when the size matches the triangle count of the
@@ -291,8 +309,7 @@ void write_stl_ascii(std::ostream& os, const triangle_mesh<T>& m, const std::str
     const vec3<T>& a = m.vertices[t[0]];
     const vec3<T>& b = m.vertices[t[1]];
     const vec3<T>& c = m.vertices[t[2]];
-    vec3<T> n = (b - a).cross(c - a);
-    if (n.norm() > T(0)) n.normalize();
+    const vec3<T> n = detail::facet_normal(a, b, c);
     os << "  facet normal " << n[0] << ' ' << n[1] << ' ' << n[2] << "\n    outer loop\n";
     for (const auto* v : {&a, &b, &c}) os << "      vertex " << (*v)[0] << ' ' << (*v)[1] << ' ' << (*v)[2] << '\n';
     os << "    endloop\n  endfacet\n";
@@ -311,8 +328,7 @@ void write_stl_binary(std::ostream& os, const triangle_mesh<T>& m) {
     const vec3<T>& a = m.vertices[t[0]];
     const vec3<T>& b = m.vertices[t[1]];
     const vec3<T>& c = m.vertices[t[2]];
-    vec3<T> n = (b - a).cross(c - a);
-    if (n.norm() > T(0)) n.normalize();
+    const vec3<T> n = detail::facet_normal(a, b, c);
     for (int k = 0; k < 3; ++k) detail::put_le_float(os, static_cast<float>(n[k]));
     for (const auto* v : {&a, &b, &c})
       for (int k = 0; k < 3; ++k) detail::put_le_float(os, static_cast<float>((*v)[k]));

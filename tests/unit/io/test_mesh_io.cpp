@@ -91,3 +91,22 @@ TEST_CASE("mesh io: malformed STL and OBJ", "[io][mesh]") {
   CHECK_THROWS_WITH(crush::io::parse_obj<double>("v 0 0 0\n", "m.obj"), Contains("no faces"));
   CHECK_THROWS_WITH(crush::io::parse_obj<double>("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "m.obj"), Contains("m.obj:4:3: vertex index 0 out of range"));
 }
+
+TEST_CASE("STL writers: a float mesh near the top of float's range gets finite normals", "[io][mesh]") {
+  // Found by fuzz_stl: vertices at 1e30 made the cross product 1e61 = inf in float, the normal
+  // NaN, and parse_stl refused the file write_stl_ascii had just printed.
+  crush::triangle_mesh<float> m;
+  m.vertices = {{5.8e-10f, 1.2e-19f, 4.9e28f}, {4.5e30f, 7.4e28f, 1.4e-19f}, {1.4e-19f, 7.7e31f, 5.8e-10f},
+                {0, 0, 0}};
+  m.triangles = {{0, 1, 2}, {0, 1, 3}, {3, 3, 3}};  // the last one degenerate: normal 0
+  std::ostringstream os;
+  crush::io::write_stl_ascii(os, m);
+  CHECK(os.str().find("nan") == std::string::npos);
+  CHECK(os.str().find("inf") == std::string::npos);
+  const auto back = crush::io::parse_stl<float>(os.str(), "written.stl");
+  CHECK(back.triangles.size() == 3);
+  CHECK(os.str().find("facet normal 0 0 0") != std::string::npos);
+  std::ostringstream bin;
+  crush::io::write_stl_binary(bin, m);
+  CHECK(crush::io::parse_stl<float>(bin.str(), "written.stl").triangles.size() == 3);
+}

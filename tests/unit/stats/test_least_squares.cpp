@@ -132,3 +132,20 @@ TEMPLATE_TEST_CASE("survival table: sorted, positions, fitted curve", "[stats][s
   CHECK(cs::weibull_survival(fit, fit.sigma0) == Approx(std::exp(-1.0)));
   CHECK(cs::weibull_quantile(fit, cs::weibull_cdf(fit, T(2.5))) == Approx(2.5).epsilon(1e-5));
 }
+
+TEST_CASE("least squares: a log-likelihood of -inf is -inf, not NaN", "[stats][ls]") {
+  // Found by fuzz_weibull: a float LS fit with sigma0 = 4e-38 and a censored value of 2e-3 has a
+  // survival term -(x/sigma0)^m = -inf; the compensated sum turned it into inf - inf = NaN.
+  const std::vector<float> x{1.09205057e-05f, 1.09205057e-05f, 1.78839778e-38f, 0.001953125f, 3.46379752e-34f,
+                             8.82768707e-39f};
+  const bool censored[] = {true, true, false, true, true, false};
+  const auto f = cs::fit_weibull_ls<float>(x, std::span<const bool>(censored, 6), cs::plotting_position::median_rank,
+                                           cs::regression_direction::x_on_y);
+  CHECK(std::isfinite(f.m));
+  CHECK(f.log_likelihood == -std::numeric_limits<float>::infinity());
+  cs::detail::neumaier_sum<double> s;
+  s.add(1.0);
+  s.add(-std::numeric_limits<double>::infinity());
+  s.add(2.0);
+  CHECK(s.value() == -std::numeric_limits<double>::infinity());
+}

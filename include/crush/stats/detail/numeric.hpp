@@ -18,13 +18,21 @@ struct neumaier_sum {
 
   void add(T v) noexcept {
     const T t = sum + v;
+    // An infinite sum (an infinite term, or an overflow) is the IEEE sum, inf or NaN: the
+    // compensation would be inf - inf = NaN even where the plain sum is -inf (found by fuzz_weibull:
+    // a log-likelihood with a survival term of -inf came out NaN).
+    if (!std::isfinite(t)) {
+      sum = t;
+      compensation = T(0);
+      return;
+    }
     if (std::abs(sum) >= std::abs(v))
       compensation += (sum - t) + v;
     else
       compensation += (v - t) + sum;
     sum = t;
   }
-  T value() const noexcept { return sum + compensation; }
+  T value() const noexcept { return std::isfinite(sum) ? sum + compensation : sum; }
 };
 
 /// ln(x / x_max) for 0 < x <= x_max, to a few ulps over the whole range of T. For x >= x_max/2
