@@ -10,6 +10,10 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 runs=${1:-20000}
 jobs=${FUZZ_JOBS:-2}
+# libFuzzer's seed: fixed by default so that a CI run is reproducible (the same binary and corpus
+# make the same mutations); FUZZ_SEED=0 lets libFuzzer pick one (exploring, not CI).
+fuzz_seed=${FUZZ_SEED:-1}
+[[ "$fuzz_seed" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: FUZZ_SEED must be a number, got '$fuzz_seed'" >&2; exit 2; }
 seconds=${FUZZ_SECONDS:-300}
 [[ "$runs" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: runs must be a number, got '$runs'" >&2; exit 2; }
 [ "${CRUSH_FUZZ_NO_DEPS:-0}" = 1 ] || bash scripts/install-deps.sh build fuzz
@@ -98,7 +102,7 @@ run_one() {
   local t=$1 extra=()
   [ "$t" = fuzz_cli ] && extra=(-dict="$dict")
   local t0=$(date +%s)
-  if "$build/bin/$t" "$corpus/$t" -runs="$runs" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=3072 \
+  if "$build/bin/$t" "$corpus/$t" -seed="$fuzz_seed" -runs="$runs" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=3072 \
       -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/artifacts/$t/" "${extra[@]}" \
       >"$build/logs/$t.log" 2>&1; then
     echo "fuzz: $t: $(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$build/logs/$t.log" | grep -oE '[0-9]+$') executions, $(( $(date +%s) - t0 )) s, ok"
@@ -109,7 +113,7 @@ run_one() {
   fi
 }
 export -f run_one
-export build corpus runs seconds dict
+export build corpus runs seconds dict fuzz_seed
 status=0
 printf '%s\n' "${targets[@]}" | xargs -P "$jobs" -I{} bash -c 'run_one {}' || status=1
 echo "fuzz: build $(( built - start )) s, runs $(( $(date +%s) - built )) s ($runs executions per target, $jobs at a time)"

@@ -28,23 +28,28 @@ struct triangle_mesh {
   std::vector<vec3<T>> vertices;                      ///< m
   std::vector<std::array<std::uint32_t, 3>> triangles;  ///< vertex indices, counter-clockwise seen from outside
 
-  /// Volume by the divergence theorem, sum v0 . (v1 x v2) / 6: negative when the triangles face inward.
-  T signed_volume() const {
-    T v = T(0);
-    for (const auto& t : triangles)
-      v += vertices[t[0]].dot(vertices[t[1]].cross(vertices[t[2]]));
-    return v / T(6);
+  /// Volume by the divergence theorem, sum v0 . (v1 x v2) / 6: negative when the triangles face
+  /// inward. Summed in long double (a float mesh of extent 1e13 m has a volume above float's range;
+  /// found by fuzz_stl), so the result overflows to +-inf only when T cannot hold it.
+  T signed_volume() const { return static_cast<T>(signed_volume_wide()); }
+  /// signed_volume() in long double, before the conversion to T.
+  long double signed_volume_wide() const {
+    long double v = 0;
+    for (const auto& t : triangles) v += triple(t);
+    return v / 6;
   }
-  /// Centre of the enclosed volume (tetrahedra from the origin, each weighted by its signed volume).
+  /// Centre of the enclosed volume (tetrahedra from the origin, each weighted by its signed volume),
+  /// accumulated in long double like signed_volume().
   vec3<T> centroid() const {
-    vec3<T> c = vec3<T>::Zero();
-    T v = T(0);
+    Eigen::Matrix<long double, 3, 1> c = Eigen::Matrix<long double, 3, 1>::Zero();
+    long double v = 0;
     for (const auto& t : triangles) {
-      const T w = vertices[t[0]].dot(vertices[t[1]].cross(vertices[t[2]]));
-      c += w * (vertices[t[0]] + vertices[t[1]] + vertices[t[2]]) / T(4);
+      const long double w = triple(t);
+      c += w * (vertices[t[0]].template cast<long double>() + vertices[t[1]].template cast<long double>() +
+                vertices[t[2]].template cast<long double>()) / 4;
       v += w;
     }
-    return v != T(0) ? vec3<T>(c / v) : c;
+    return v != 0 ? vec3<T>((c / v).template cast<T>()) : vec3<T>(c.template cast<T>());
   }
   /// Moves every vertex by d (m).
   void translate(const vec3<T>& d) {
@@ -63,6 +68,15 @@ struct triangle_mesh {
       for (auto i : triangles[k])
         if (i >= vertices.size())
           throw invalid_argument(detail::cat("triangle mesh: triangle ", k, " refers to vertex ", i, " of ", vertices.size()));
+  }
+
+ private:
+  // v0 . (v1 x v2) of triangle t, in long double.
+  long double triple(const std::array<std::uint32_t, 3>& t) const {
+    const auto a = vertices[t[0]].template cast<long double>();
+    const auto b = vertices[t[1]].template cast<long double>();
+    const auto c = vertices[t[2]].template cast<long double>();
+    return a.dot(b.cross(c));
   }
 };
 
@@ -113,6 +127,11 @@ class mesh_shape {
       for (auto& t : m_.triangles) std::swap(t[1], t[2]);
     volume_ = m_.signed_volume();
     if (!(volume_ > T(0))) throw invalid_argument("triangle mesh: the enclosed volume is zero");
+    if (!std::isfinite(volume_))
+      throw invalid_argument(detail::cat("triangle mesh: the enclosed volume ",
+                                         static_cast<double>(m_.signed_volume_wide()),
+                                         " m^3 overflows the scalar type (an open mesh, or one to "
+                                         "rescale: with_volume_diameter)"));
     diameter_ = nominal_diameter > T(0) ? nominal_diameter : std::cbrt(T(6) * volume_ / std::numbers::pi_v<T>);
     lo_ = m_.vertices[0];
     hi_ = m_.vertices[0];
@@ -134,10 +153,11 @@ class mesh_shape {
   static mesh_shape with_volume_diameter(triangle_mesh<T> mesh, T d) {
     require_positive("mesh grain diameter", d, "m");
     mesh.validate();  // before the volume and the centroid read the triangles' vertices
-    T v = mesh.signed_volume();
-    if (v == T(0)) throw invalid_argument("triangle mesh: the enclosed volume is zero");
+    const long double v = mesh.signed_volume_wide();  // finite for any finite float or double mesh
+    if (v == 0) throw invalid_argument("triangle mesh: the enclosed volume is zero");
     mesh.translate(-mesh.centroid());
-    mesh.scale(std::cbrt(std::numbers::pi_v<T> * d * d * d / (T(6) * std::abs(v))));
+    const long double dl = d;
+    mesh.scale(static_cast<T>(std::cbrt(std::numbers::pi_v<long double> * dl * dl * dl / (6 * std::abs(v)))));
     return mesh_shape(std::move(mesh), d);
   }
 

@@ -110,3 +110,19 @@ TEST_CASE("STL writers: a float mesh near the top of float's range gets finite n
   crush::io::write_stl_binary(bin, m);
   CHECK(crush::io::parse_stl<float>(bin.str(), "written.stl").triangles.size() == 3);
 }
+
+TEST_CASE("mesh_shape: a float mesh whose volume overflows float", "[io][mesh]") {
+  // Found by fuzz_stl: the volume of a float mesh with vertices near 1e14 m (or of an open mesh,
+  // whose "volume" depends on the origin) overflowed to inf and was accepted. The volume is now
+  // summed in long double: with_volume_diameter rescales such a mesh correctly, and a volume T
+  // cannot hold is refused by name.
+  crush::triangle_mesh<float> m;
+  const float L = 1e14f;  // the tetrahedron's volume L^3 / 6 = 1.7e41 > FLT_MAX
+  m.vertices = {{0, 0, 0}, {L, 0, 0}, {0, L, 0}, {0, 0, L}};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  CHECK(std::isinf(m.signed_volume()));
+  CHECK(m.signed_volume_wide() == Approx(1e42L / 6).epsilon(1e-6));
+  CHECK_THROWS_WITH(crush::mesh_shape<float>(m), Contains("overflows the scalar type"));
+  const auto shape = crush::mesh_shape<float>::with_volume_diameter(m, 1e-3f);
+  CHECK(shape.volume() == Approx(std::numbers::pi / 6 * 1e-9).epsilon(1e-5));
+}
