@@ -21,7 +21,8 @@ template <std::floating_point T>
 class cell_list {
  public:
   /// Bins `points` into cells of side at least `cell_size`; throws crush::invalid_argument unless
-  /// it is finite and > 0 (0 never ended the grid search, NaN indexed outside the grid).
+  /// it is finite and > 0 (the grid search grows the side by 1.25 until the grid is small enough:
+  /// from 0 it never would).
   void build(const std::vector<vec3<T>>& points, T cell_size) {
     require_positive("cell list cell size", cell_size, "m");
     n_ = points.size();

@@ -149,7 +149,8 @@ TEST_CASE("input: bond rules and detect_bonds", "[reliability][inputs][agglomera
   a.centres[2] = {0, 0, 2e-5};  // touching both
   detect_bonds(a, bond_rule<double>::interaction_factor(1.1));
   CHECK(a.bonds == std::vector<bond_pair>{{0, 2}, {1, 2}});
-  // The cell list under it: a cell size of 0 never ended its grid search, NaN indexed out of it.
+  // The cell list under it: with a cell size of 0 its grid search (side x 1.25 until the grid is
+  // small enough) could never end; NaN gives no grid at all.
   cell_list<double> cells;
   CHECK_THROWS_WITH(cells.build(a.centres, 0.0), Contains("cell list cell size must be finite and > 0, got 0 m"));
   CHECK_THROWS_WITH(cells.build(a.centres, nan_d), Contains("cell list cell size must be finite and > 0, got nan m"));
