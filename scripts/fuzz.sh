@@ -10,8 +10,9 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 runs=${1:-20000}
 jobs=${FUZZ_JOBS:-2}
-# libFuzzer's seed: fixed by default so that a CI run is reproducible (the same binary and corpus
-# make the same mutations); FUZZ_SEED=0 lets libFuzzer pick one (exploring, not CI).
+# libFuzzer's seed: fixed by default so that a run is reproducible (the same binary and corpus
+# make the same mutations; a code change alters the coverage feedback, hence the inputs tried);
+# FUZZ_SEED=0 lets libFuzzer pick one (exploring, not CI).
 fuzz_seed=${FUZZ_SEED:-1}
 [[ "$fuzz_seed" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: FUZZ_SEED must be a number, got '$fuzz_seed'" >&2; exit 2; }
 seconds=${FUZZ_SECONDS:-300}
@@ -47,6 +48,7 @@ cp fuzz/seeds/cli/*.txt "$corpus/fuzz_cli/"
 # Inputs that once failed (regressions: each is run first, every time).
 cp fuzz/seeds/stl/* "$corpus/fuzz_stl/"
 cp fuzz/seeds/weibull/* "$corpus/fuzz_weibull/"
+cp fuzz/seeds/agglomerate/* "$corpus/fuzz_agglomerate_csv/"
 /usr/bin/env python3 - "$corpus" <<'EOF'
 # Small meshes (a tetrahedron, a cube with quads and negative indices) and Weibull samples as
 # raw numbers: byte 0 the flags of fuzz_weibull.cpp, then little-endian doubles or floats.
