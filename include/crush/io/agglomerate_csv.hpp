@@ -167,7 +167,7 @@ bond_table<T> read_bonds_csv(const csv_table& t, agglomerate<T>& a) {
       if (!(std::isfinite(rv.length) && rv.length > T(0)))
         throw input_error(t.source, row[cl].line, row[cl].column, crush::detail::cat("bond length must be finite and > 0, got ", rv.length));
     } else {
-      // Eigen's stableNorm scales before squaring: a distance of 1e31 m is exact in float, its
+      // Eigen's stableNorm scales before squaring: a distance of 1e31 m fits in float, its
       // square is not. A distance beyond the scalar's range (centres near +-max) is refused.
       rv.length = (a.centres[i] - a.centres[j]).stableNorm();
       if (!(rv.length > T(0))) throw input_error(t.source, row.front().line, 0, crush::detail::cat("sub-spheres ", i, " and ", j, " coincide: no bond length"));

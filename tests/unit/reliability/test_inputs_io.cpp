@@ -130,7 +130,7 @@ TEST_CASE("input: read_bonds_csv", "[reliability][inputs][io]") {
   auto twins = spheres("0,0,0,1\n0,0,0,1\n");
   CHECK_THROWS_WITH(io::read_bonds_csv<double>(csv("0,1\n"), twins), Contains("sub-spheres 0 and 1 coincide: no bond length"));
   // Found by fuzz_agglomerate_csv: in float, a centre distance of 6.7e31 m is representable but
-  // its square is not; the length is now computed scaled (exact), and an unrepresentable
+  // its square is not; the length is now computed scaled before squaring, and an unrepresentable
   // distance (centres at -3e38 and +3e38) is refused by name instead of stored as inf.
   auto far = spheres<float>("0,0,6.7e31,1\n3,0,0,1\n");
   io::read_bonds_csv<float>(csv("1,0\n"), far);
