@@ -25,12 +25,14 @@ crush_add_fuzzer(fuzz_stl fuzz_stl.cpp)
 crush_add_fuzzer(fuzz_obj fuzz_obj.cpp)
 crush_add_fuzzer(fuzz_weibull fuzz_weibull.cpp)
 
-# The option parsing of the crush program: its CLI::App, built from the same sources as crush.
+# The option parsing of the crush program: its CLI::App, built from the same sources as crush,
+# except main() and the files that run a command (*_run_*.cpp): the harness stops before any
+# command runs, and cli_commands_not_run.cpp defines those functions to abort if one ever does.
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 file(GLOB _crush_cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/cli/*.cpp)
-list(FILTER _crush_cli_sources EXCLUDE REGEX "/main\\.cpp$")
-crush_add_fuzzer(fuzz_cli fuzz_cli.cpp ${_crush_cli_sources})
+list(FILTER _crush_cli_sources EXCLUDE REGEX "/(main|[a-z]+_run(ner)?_(double|float))\\.cpp$")
+crush_add_fuzzer(fuzz_cli fuzz_cli.cpp cli_commands_not_run.cpp ${_crush_cli_sources})
 target_link_libraries(fuzz_cli PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(fuzz_cli PRIVATE CRUSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

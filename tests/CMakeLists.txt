@@ -61,7 +61,13 @@ set_tests_properties("headers: every public header compiles on its own" PROPERTI
   LABELS "static;no-sanitize" RUN_SERIAL TRUE)
 
 # ---- static checks: concepts satisfied, templates instantiated for float/double/long double --
+# Compile-time only (each main() returns 0), so a sanitized build skips them: instrumenting them
+# finds nothing and made them the slowest part of the ASan/UBSan build (static_campaign.cpp alone:
+# 175 CPU s at -O1 with ASan + UBSan, 70 s in the release build; docs/reliability.md).
 file(GLOB _static_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/static/*.cpp)
+if(CRUSH_SANITIZED)
+  set(_static_sources)
+endif()
 foreach(_src IN LISTS _static_sources)  # one program per file: each is a translation unit with main()
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(test_${_name} ${_src})

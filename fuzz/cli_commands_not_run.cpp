@@ -1,0 +1,55 @@
+// fuzz/cli_commands_not_run.cpp: fuzz_cli links these instead of the CLI's *_run_*.cpp files.
+// The harness stops every parse at the root's parse-complete callback (fuzz_cli.cpp), before any
+// command runs, so the engines those files instantiate are never called: compiling them with
+// clang, ASan and UBSan was more than half of the fuzz build. Should a command run anyway, that is
+// a broken harness contract and aborts (libFuzzer keeps the input).
+#include "fuzz_common.hpp"
+
+#include "../examples/cli/calibrate_command.hpp"
+#include "../examples/cli/campaign_command.hpp"
+#include "../examples/cli/study_run.hpp"
+#include "../examples/cli/test_runner.hpp"
+
+#include <concepts>
+#include <filesystem>
+
+namespace crush::cli {
+
+namespace {
+[[noreturn]] void command_ran(const char* which) {
+  std::fprintf(stderr, "crush fuzz: %s ran\n", which);
+  crush::fuzz::fail("a command ran: the harness must stop after parsing");
+}
+}  // namespace
+
+template <std::floating_point T>
+int run_calibrate_command(const calibrate_command&) {
+  command_ran("calibrate");
+}
+template <std::floating_point T>
+int run_campaign_command(const campaign_command&) {
+  command_ran("campaign");
+}
+template <std::floating_point T>
+point_outcome run_study_point(const study_point&, const std::filesystem::path&) {
+  command_ran("study");
+}
+template <std::floating_point T>
+test_result<T> run_recorded_test(const agglomerate<T>&, const bond_strengths<T>&, const test_setup<T>&,
+                                 test_recorders<T>&, T&, T&) {
+  command_ran("test");
+}
+
+template int run_calibrate_command<double>(const calibrate_command&);
+template int run_calibrate_command<float>(const calibrate_command&);
+template int run_campaign_command<double>(const campaign_command&);
+template int run_campaign_command<float>(const campaign_command&);
+template point_outcome run_study_point<double>(const study_point&, const std::filesystem::path&);
+template point_outcome run_study_point<float>(const study_point&, const std::filesystem::path&);
+template test_result<double> run_recorded_test<double>(const agglomerate<double>&, const bond_strengths<double>&,
+                                                       const test_setup<double>&, test_recorders<double>&, double&,
+                                                       double&);
+template test_result<float> run_recorded_test<float>(const agglomerate<float>&, const bond_strengths<float>&,
+                                                     const test_setup<float>&, test_recorders<float>&, float&, float&);
+
+}  // namespace crush::cli
