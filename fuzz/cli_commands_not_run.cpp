@@ -15,29 +15,22 @@
 
 namespace crush::cli {
 
-namespace {
-[[noreturn]] void command_ran(const char* which) {
-  std::fprintf(stderr, "crush fuzz: %s ran\n", which);
-  crush::fuzz::fail("a command ran: the harness must stop after parsing");
-}
-}  // namespace
-
 template <std::floating_point T>
 int run_calibrate_command(const calibrate_command&) {
-  command_ran("calibrate");
+  crush::fuzz::fail("crush calibrate ran: the harness must stop after parsing");
 }
 template <std::floating_point T>
 int run_campaign_command(const campaign_command&) {
-  command_ran("campaign");
+  crush::fuzz::fail("crush campaign ran: the harness must stop after parsing");
 }
 template <std::floating_point T>
 point_outcome run_study_point(const study_point&, const std::filesystem::path&) {
-  command_ran("study");
+  crush::fuzz::fail("crush study ran: the harness must stop after parsing");
 }
 template <std::floating_point T>
 test_result<T> run_recorded_test(const agglomerate<T>&, const bond_strengths<T>&, const test_setup<T>&,
                                  test_recorders<T>&, T&, T&) {
-  command_ran("test");
+  crush::fuzz::fail("crush test ran: the harness must stop after parsing");
 }
 
 template int run_calibrate_command<double>(const calibrate_command&);

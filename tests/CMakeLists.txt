@@ -63,7 +63,7 @@ set_tests_properties("headers: every public header compiles on its own" PROPERTI
 # ---- static checks: concepts satisfied, templates instantiated for float/double/long double --
 # Compile-time only (each main() returns 0), so a sanitized build skips them: instrumenting them
 # finds nothing and made them the slowest part of the ASan/UBSan build (static_campaign.cpp alone:
-# 175 CPU s at -O1 with ASan + UBSan, 70 s in the release build; docs/reliability.md).
+# 178 CPU s at -O1 with ASan + UBSan, 72 s in the release build; docs/reliability.md).
 file(GLOB _static_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/static/*.cpp)
 if(CRUSH_SANITIZED)
   set(_static_sources)
