@@ -253,7 +253,6 @@ class sparse_ldlt {
     if (!factorized_) throw error("sparse_ldlt::modify before factorize");
     if (k > max_rank) throw invalid_argument(detail::cat("sparse_ldlt::modify: rank ", k, " > ", max_rank));
     if (work_.size() < max_rank * uz(n_)) work_.assign(max_rank * uz(n_), T(0));
-    const std::size_t un = uz(n_);
     path_.clear();
     for (std::size_t q = 0; q < count; ++q) {
       const index i0 = idx[q];
@@ -261,7 +260,7 @@ class sparse_ldlt {
       bool any = false;
       for (std::size_t m = 0; m < k; ++m)
         if (val[m * count + q] != T(0)) {
-          work_[m * un + uz(i0)] += val[m * count + q];
+          work_[uz(i0) * max_rank + m] += val[m * count + q];
           any = true;
         }
       if (!any) continue;
@@ -283,8 +282,8 @@ class sparse_ldlt {
       mark_[uj] = 0;
       bool any = false;
       for (std::size_t m = 0; m < k; ++m) {
-        p[m] = live[m] ? work_[m * un + uj] : T(0);
-        work_[m * un + uj] = T(0);
+        p[m] = live[m] ? work_[uj * max_rank + m] : T(0);
+        work_[uj * max_rank + m] = T(0);
         beta[m] = T(0);
         any = any || p[m] != T(0);
       }
@@ -301,7 +300,7 @@ class sparse_ldlt {
           d_[uj] = T(1);
           // Modifications 0..m-1 have to finish on this column first (they ran before m); their
           // effect on the later rows is kept by applying them, then the column is zeroed.
-          apply_column(c0, c1, p, beta, m, un);
+          apply_column(c0, c1, p, beta, m);
           for (index r = c0; r < c1; ++r) lx_[uz(r)] = T(0);
           live[m] = false;  // modification m ends here; the later ones skip the pinned column
           for (std::size_t m2 = m + 1; m2 < k; ++m2) p[m2] = T(0);
@@ -312,11 +311,11 @@ class sparse_ldlt {
         d_[uj] = dnew;
       }
       if (pinned_[uj]) continue;
-      apply_column(c0, c1, p, beta, k, un);
+      apply_column(c0, c1, p, beta, k);
     }
     // Clear what is left of the workspace of ended modifications.
     for (const index j : path_)
-      for (std::size_t m = 0; m < k; ++m) work_[m * un + uz(j)] = T(0);
+      for (std::size_t m = 0; m < k; ++m) work_[uz(j) * max_rank + m] = T(0);
     return newly;
   }
 
@@ -511,17 +510,56 @@ class sparse_ldlt {
   }
 
   // Column step of method C1 for modifications 0..k-1 of column j (entries c0..c1): w_m -= p_m l,
-  // l += beta_m w_m, in the order of the modifications.
+  // l += beta_m w_m, in the order of the modifications. Each entry is a chain of 2k dependent
+  // multiply-adds, so a single chain runs at the latency of the floating-point unit: four entries
+  // (four distinct rows, whose workspaces w_i[0..k) are contiguous) go through the chain side by
+  // side. The operations on each entry, and so the result, are those of the one-at-a-time loop.
   void apply_column(index c0, index c1, const std::array<T, max_rank>& p, const std::array<T, max_rank>& beta,
-                    std::size_t k, std::size_t un) {
-    for (index r = c0; r < c1; ++r) {
-      const std::size_t i = uz(li_[uz(r)]);
+                    std::size_t k) {
+    std::array<bool, max_rank> on{};
+    std::size_t last = 0;
+    for (std::size_t m = 0; m < k; ++m) {
+      on[m] = p[m] != T(0);
+      if (on[m]) last = m + 1;
+    }
+    index r = c0;
+    for (; r + 4 <= c1; r += 4) {
+      T* w0 = &work_[uz(li_[uz(r)]) * max_rank];
+      T* w1 = &work_[uz(li_[uz(r + 1)]) * max_rank];
+      T* w2 = &work_[uz(li_[uz(r + 2)]) * max_rank];
+      T* w3 = &work_[uz(li_[uz(r + 3)]) * max_rank];
+      T l0 = lx_[uz(r)], l1 = lx_[uz(r + 1)], l2 = lx_[uz(r + 2)], l3 = lx_[uz(r + 3)];
+      for (std::size_t m = 0; m < last; ++m) {
+        if (!on[m]) continue;
+        const T pm = p[m], bm = beta[m];
+        T a0 = w0[m], a1 = w1[m], a2 = w2[m], a3 = w3[m];
+        a0 -= pm * l0;
+        a1 -= pm * l1;
+        a2 -= pm * l2;
+        a3 -= pm * l3;
+        l0 += bm * a0;
+        l1 += bm * a1;
+        l2 += bm * a2;
+        l3 += bm * a3;
+        w0[m] = a0;
+        w1[m] = a1;
+        w2[m] = a2;
+        w3[m] = a3;
+      }
+      lx_[uz(r)] = l0;
+      lx_[uz(r + 1)] = l1;
+      lx_[uz(r + 2)] = l2;
+      lx_[uz(r + 3)] = l3;
+    }
+    for (; r < c1; ++r) {
+      T* w = &work_[uz(li_[uz(r)]) * max_rank];
       T l = lx_[uz(r)];
-      for (std::size_t m = 0; m < k; ++m) {
-        if (p[m] == T(0)) continue;
-        T& wm = work_[m * un + i];
-        wm -= p[m] * l;
-        l += beta[m] * wm;
+      for (std::size_t m = 0; m < last; ++m) {
+        if (!on[m]) continue;
+        T a = w[m];
+        a -= p[m] * l;
+        l += beta[m] * a;
+        w[m] = a;
       }
       lx_[uz(r)] = l;
     }
