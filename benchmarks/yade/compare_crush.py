@@ -58,6 +58,29 @@ def crush(args, out_dir, bonds, dt, *extra):
     return json.loads(out), secs
 
 
+def previous_sample(ydir, cdir, seed, velocity, cap):
+    """The results of a sample an earlier run finished (the resume): YADE's summary.json and crush's
+    log, whose first line is the command and the rest its JSON. Reused only if both are complete and
+    were run with this velocity and cap; otherwise None (the sample is run again)."""
+    try:
+        with open(os.path.join(ydir, "summary.json")) as f:
+            ysum = json.load(f)
+        with open(os.path.join(cdir, "crush.log")) as f:
+            cmd, _, out = f.read().partition("\n")
+        csum = json.loads(out)
+    except (OSError, ValueError):
+        return None
+    words = cmd.split()
+    def arg(name):
+        return float(words[words.index(name) + 1]) if name in words else None
+    if (ysum.get("stop_reason") is None or ysum.get("args", {}).get("velocity") != velocity
+            or ysum["args"].get("seed") != seed or arg("--velocity") != velocity
+            or arg("--max-strain") != cap or "peak_force" not in csum):
+        return None
+    # The times are the programs' own (a fresh run times the whole process, start-up included).
+    return (ysum, ysum.get("wall_seconds", float("nan"))), (csum, csum.get("wall_seconds", float("nan")))
+
+
 def ks_two_sample(a, b):
     """D and the asymptotic p-value (Kolmogorov distribution with Stephens' small-sample factor)."""
     a, b = sorted(a), sorted(b)
@@ -172,12 +195,17 @@ def main():
     rows = []
     for seed in range(1, args.samples + 1):
         ydir = os.path.join(args.out, f"sample{seed:03d}_yade")
-        # The recorder runs every step, so YADE's peak is the largest force of any step, as crush's is;
-        # bonds are scanned rarely (the scan is Python, slow, and not needed here).
-        ysum, ysec = yade(args, ydir, "--velocity", args.velocity, "--seed", seed, "--record-every", 1,
-                          "--event-every", 1000000, "--max-steps", 100000000)
-        csum, csec = crush(args, os.path.join(args.out, f"sample{seed:03d}_crush"), os.path.join(ydir, "bonds.csv"),
-                           dt, "--velocity", args.velocity, "--stop-drop", 0, "--max-strain", args.cap)
+        cdir = os.path.join(args.out, f"sample{seed:03d}_crush")
+        done = previous_sample(ydir, cdir, seed, args.velocity, args.cap)
+        if done:
+            (ysum, ysec), (csum, csec) = done
+        else:
+            # The recorder runs every step, so YADE's peak is the largest force of any step, as crush's
+            # is; bonds are scanned rarely (the scan is Python, slow, and not needed here).
+            ysum, ysec = yade(args, ydir, "--velocity", args.velocity, "--seed", seed, "--record-every", 1,
+                              "--event-every", 1000000, "--max-steps", 100000000)
+            csum, csec = crush(args, cdir, os.path.join(ydir, "bonds.csv"), dt, "--velocity", args.velocity,
+                               "--stop-drop", 0, "--max-strain", args.cap)
         peaks_y.append(ysum["peak_force_N"])
         peaks_c.append(csum["peak_force"])
         ty += ysec
