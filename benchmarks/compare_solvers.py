@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""Per-seed comparison of campaigns run on the same seeds with different solvers or settings.
+
+The bond strengths of test k depend on the master seed and k only (docs/campaign.md), so two
+campaigns with the same --seed and particle see the same bond samples test by test. For each
+candidate against the reference this prints, over the tests both finished: the relative error of
+the peak force per test |F - F_ref| / F_ref (median and 90th percentile, type-7 quantiles, as
+`crush study tradeoff`), the signed median error, the Weibull fits of both on those tests
+(`crush fit --json`: MLE, 90 % pivotal bounds), and the mean wall time per test (timings.csv).
+
+Usage:
+  python3 benchmarks/compare_solvers.py --crush build/bin/crush --reference DIR CANDIDATE_DIR [...]
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+
+def read_results(d):
+    with open(os.path.join(d, "results.csv")) as f:
+        return {int(r["index"]): r for r in csv.DictReader(f)}
+
+
+def mean_time(d, keep):
+    with open(os.path.join(d, "timings.csv")) as f:
+        t = [float(r["wall_seconds"]) for r in csv.DictReader(f) if int(r["index"]) in keep]
+    return sum(t) / len(t) if t else float("nan")
+
+
+def quantile(x, q):
+    """Type-7 quantile (linear interpolation between order statistics)."""
+    x = sorted(x)
+    h = (len(x) - 1) * q
+    lo = int(h)
+    hi = min(lo + 1, len(x) - 1)
+    return x[lo] + (h - lo) * (x[hi] - x[lo])
+
+
+def fit(crush, sigmas):
+    with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
+        f.write("strength\n" + "".join(f"{s!r}\n" for s in sigmas))
+        path = f.name
+    try:
+        out = subprocess.run([crush, "fit", path, "--json"], capture_output=True, text=True, check=True).stdout
+    finally:
+        os.unlink(path)
+    return json.loads(out)
+
+
+def describe(fitted):
+    m, mb, s0, sb = fitted["m"], fitted["m_bounds"], fitted["sigma0"], fitted["sigma0_bounds"]
+    return f"{m:.2f} ({mb[0]:.2f}-{mb[1]:.2f})", f"{s0 / 1e3:.1f} ({sb[0] / 1e3:.1f}-{sb[1] / 1e3:.1f})"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--crush", default=os.path.join(os.path.dirname(__file__), "..", "build", "bin", "crush"))
+    ap.add_argument("--reference", required=True, help="campaign directory of the reference")
+    ap.add_argument("candidates", nargs="+", help="campaign directories to compare with it")
+    args = ap.parse_args()
+    ref = read_results(args.reference)
+    print("| campaign | tests | time per test (s) | peak error, median | peak error, 90th pct | "
+          "signed error, median | m (90 %) | reference m (90 %) | sigma_0 kPa (90 %) | reference sigma_0 kPa (90 %) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for d in args.candidates:
+        cand = read_results(d)
+        common = sorted(set(ref) & set(cand))
+        if len(common) < 2:
+            sys.exit(f"{d}: {len(common)} tests in common with {args.reference} (need 2)")
+        for k in common:
+            if ref[k]["seed"] != cand[k]["seed"]:
+                sys.exit(f"{d}: test {k} has seed {cand[k]['seed']}, the reference {ref[k]['seed']}: not the same samples")
+        fr = [float(ref[k]["peak_force_N"]) for k in common]
+        fc = [float(cand[k]["peak_force_N"]) for k in common]
+        rel = [(c - r) / r for c, r in zip(fc, fr)]
+        a = [abs(e) for e in rel]
+        mc, sc = describe(fit(args.crush, [float(cand[k]["sigma_Pa"]) for k in common]))
+        mr, sr = describe(fit(args.crush, [float(ref[k]["sigma_Pa"]) for k in common]))
+        print(f"| {d} | {len(common)} | {mean_time(d, set(common)):.3g} | {quantile(a, 0.5):.3f} | "
+              f"{quantile(a, 0.9):.3f} | {quantile(rel, 0.5):+.3f} | {mc} | {mr} | {sc} | {sr} |")
+
+
+if __name__ == "__main__":
+    main()
