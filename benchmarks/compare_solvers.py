@@ -16,8 +16,8 @@ import csv
 import json
 import os
 import subprocess
+import statistics
 import sys
-import tempfile
 
 
 def read_results(d):
@@ -31,24 +31,16 @@ def mean_time(d, keep):
     return sum(t) / len(t) if t else float("nan")
 
 
-def quantile(x, q):
-    """Type-7 quantile (linear interpolation between order statistics)."""
-    x = sorted(x)
-    h = (len(x) - 1) * q
-    lo = int(h)
-    hi = min(lo + 1, len(x) - 1)
-    return x[lo] + (h - lo) * (x[hi] - x[lo])
-
-
 def fit(crush, sigmas):
-    with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
-        f.write("strength\n" + "".join(f"{s!r}\n" for s in sigmas))
-        path = f.name
-    try:
-        out = subprocess.run([crush, "fit", path, "--json"], capture_output=True, text=True, check=True).stdout
-    finally:
-        os.unlink(path)
+    """crush fit --json of the strengths, given on its standard input."""
+    out = subprocess.run([crush, "fit", "-", "--json"], input="".join(f"{x!r}\n" for x in sigmas),
+                         capture_output=True, text=True, check=True).stdout
     return json.loads(out)
+
+
+def p90(x):
+    """The type-7 90th percentile (statistics' 'inclusive' method interpolates as type 7)."""
+    return statistics.quantiles(x, n=10, method="inclusive")[8]
 
 
 def describe(fitted):
@@ -80,8 +72,8 @@ def main():
         a = [abs(e) for e in rel]
         mc, sc = describe(fit(args.crush, [float(cand[k]["sigma_Pa"]) for k in common]))
         mr, sr = describe(fit(args.crush, [float(ref[k]["sigma_Pa"]) for k in common]))
-        print(f"| {d} | {len(common)} | {mean_time(d, set(common)):.3g} | {quantile(a, 0.5):.3f} | "
-              f"{quantile(a, 0.9):.3f} | {quantile(rel, 0.5):+.3f} | {mc} | {mr} | {sc} | {sr} |")
+        print(f"| {d} | {len(common)} | {mean_time(d, set(common)):.3g} | {statistics.median(a):.3f} | "
+              f"{p90(a):.3f} | {statistics.median(rel):+.3f} | {mc} | {mr} | {sc} | {sr} |")
 
 
 if __name__ == "__main__":
