@@ -11,7 +11,9 @@ function(crush_target_warnings target)
     endif()
     if(CRUSH_NATIVE)
       # GCC 12 warns falsely (maybe-uninitialized) inside its own AVX-512 intrinsics used by Eigen.
-      target_compile_options(${target} PRIVATE -march=native -Wno-maybe-uninitialized)
+      # 512-bit vectors where the CPU has them: the bond kernel is about 10 % faster per step than
+      # with GCC's default of 256 (docs/performance.md).
+      target_compile_options(${target} PRIVATE -march=native -mprefer-vector-width=512 -Wno-maybe-uninitialized)
     endif()
   endif()
 endfunction()

@@ -33,6 +33,30 @@ foreach(_dir IN LISTS _unit_dirs)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
+# ---- the AVX2 path of the batched bond set --------------------------------------------------
+# crush/solve/yade_cohesive_batch.hpp gathers with AVX2 + FMA intrinsics when the target has them,
+# which a generic build never compiles. Where the compiler takes -mavx2 -mfma and the machine that
+# configures (and so runs) the tests has both, the batch tests are built a second time with them.
+include(CheckCXXSourceRuns)
+set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma")
+check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+  CRUSH_HOST_HAS_AVX2_FMA)
+unset(CMAKE_REQUIRED_FLAGS)
+if(CRUSH_HOST_HAS_AVX2_FMA)
+  add_executable(test_engine_avx2 ${CMAKE_CURRENT_SOURCE_DIR}/unit/engine/test_batch.cpp)
+  target_link_libraries(test_engine_avx2 PRIVATE crush::crush Catch2::Catch2WithMain)
+  target_compile_definitions(test_engine_avx2 PRIVATE
+    CRUSH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    CRUSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    $<$<BOOL:${CRUSH_SANITIZED}>:CRUSH_SANITIZED=1>)
+  crush_target_warnings(test_engine_avx2)
+  target_compile_options(test_engine_avx2 PRIVATE -mavx2 -mfma)
+  catch_discover_tests(test_engine_avx2
+    TEST_PREFIX "engine (avx2): "
+    PROPERTIES LABELS "unit;engine"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+
 # ---- every public header compiles on its own ----------------------------------------------
 # One translation unit per header, each including it twice (include guard check), compiled
 # with the project warnings as errors. The target is built by a ctest test, so a header that

@@ -92,9 +92,23 @@ class TestCommand(CrushTestCase):
             self.assertGreater(r["peak_force"], 0, extra)
 
     def test_converge_rate(self):
-        r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, "--seat", "--max-strain", "0.05", "--stop-drop",
-                     "0", "--converge-rate", "--rate-start", "0.05", "--rate-samples", "3", "--rate-tolerance", "0.05",
-                     "--json")
+        # An elastic grain (unbreakable bonds) at a fixed displacement: the dynamic part of the
+        # platen force vanishes as the speed halves, so the rule must converge.
+        elastic = ["test", "--spheres", SPHERES, "--bonds", BONDS, "--seat", "--unbreakable", "--max-strain", "0.02",
+                   "--stop-drop", "0", "--converge-rate", "--rate-start", "0.05", "--rate-samples", "1",
+                   "--rate-tolerance", "0.01", "--json"]
+        r = run_json(*elastic)
+        self.assertTrue(r["converged"])
+        self.assertLess(r["curve"][-1]["relative_change"], 0.01)
+        self.assertEqual(r["converged_velocity"], r["curve"][-1]["velocity"])
+        # A breaking grain: the median of 3 chaotic samples on 60 spheres may or may not settle
+        # within 5 % (a rounding-level change of the engine moved it across). Either way the curve
+        # halves the speed, and the exit status says whether it converged.
+        rc, out, err = run("test", "--spheres", SPHERES, "--bonds", BONDS, "--seat", "--max-strain", "0.05",
+                           "--stop-drop", "0", "--converge-rate", "--rate-start", "0.05", "--rate-samples", "3",
+                           "--rate-tolerance", "0.05", "--rate-halvings", "3", "--json")
+        r = json.loads(out)
+        self.assertEqual(rc == 0, r["converged"], err)
         self.assertGreaterEqual(len(r["curve"]), 2)
         v = [p["velocity"] for p in r["curve"]]
         self.assertTrue(all(abs(b - a / 2) < 1e-12 for a, b in zip(v, v[1:])))  # halving

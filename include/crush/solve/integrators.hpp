@@ -86,16 +86,29 @@ inline void damp_midstep(vec3<T>& a, const vec3<T>& v, T lambda, T dt) noexcept 
   for (int k = 0; k < 3; ++k) a[k] *= T(1) - lambda * sign(a[k] * (v[k] + T(0.5) * dt * a[k]));
 }
 
+/// Cundall's factor 1 - lambda sign(p) as a select (bit for bit the same value), so that loops
+/// using it vectorise.
+template <class T>
+constexpr T cundall_factor(T p, T lambda) noexcept {
+  return p > T(0) ? T(1) - lambda : (p < T(0) ? T(1) + lambda : T(1));
+}
+
 /// Leapfrog kick and drift of n bodies with 3 components each (flat arrays, so the loop is
 /// vectorised): a = f / m, YADE's mid-step damping, v += a dt, x += v dt.
 template <class T>
 inline void kick_drift_midstep(std::size_t n, const T* __restrict f, const T* __restrict inv_m, T* __restrict v,
                                T* __restrict x, T lambda, T dt) noexcept {
-  for (std::size_t k = 0; k < 3 * n; ++k) {
-    T a = f[k] * inv_m[k / 3];
-    a *= T(1) - lambda * sign(a * (v[k] + T(0.5) * dt * a));
-    v[k] += dt * a;
-    x[k] += dt * v[k];
+  const T half_dt = T(0.5) * dt;
+#pragma GCC ivdep
+  for (std::size_t s = 0; s < n; ++s) {
+    const T im = inv_m[s];
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::size_t k = 3 * s + c;
+      T a = f[k] * im;
+      a *= cundall_factor(a * (v[k] + half_dt * a), lambda);
+      v[k] += dt * a;
+      x[k] += dt * v[k];
+    }
   }
 }
 
@@ -103,10 +116,16 @@ inline void kick_drift_midstep(std::size_t n, const T* __restrict f, const T* __
 template <class T>
 inline void kick_midstep(std::size_t n, const T* __restrict t, const T* __restrict inv_i, T* __restrict w,
                          T lambda, T dt) noexcept {
-  for (std::size_t k = 0; k < 3 * n; ++k) {
-    T a = t[k] * inv_i[k / 3];
-    a *= T(1) - lambda * sign(a * (w[k] + T(0.5) * dt * a));
-    w[k] += dt * a;
+  const T half_dt = T(0.5) * dt;
+#pragma GCC ivdep
+  for (std::size_t s = 0; s < n; ++s) {
+    const T ii = inv_i[s];
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::size_t k = 3 * s + c;
+      T a = t[k] * ii;
+      a *= cundall_factor(a * (w[k] + half_dt * a), lambda);
+      w[k] += dt * a;
+    }
   }
 }
 
