@@ -93,11 +93,12 @@ constexpr T cundall_factor(T p, T lambda) noexcept {
   return p > T(0) ? T(1) - lambda : (p < T(0) ? T(1) + lambda : T(1));
 }
 
-/// Leapfrog kick and drift of n bodies with 3 components each (flat arrays, so the loop is
-/// vectorised): a = f / m, YADE's mid-step damping, v += a dt, x += v dt.
-template <class T>
-inline void kick_drift_midstep(std::size_t n, const T* __restrict f, const T* __restrict inv_m, T* __restrict v,
-                               T* __restrict x, T lambda, T dt) noexcept {
+/// The leapfrog update of n bodies with 3 components each (flat arrays, one factor per body, so
+/// the loop is vectorised): a = f / m, YADE's mid-step damping, v += a dt and, with Drift,
+/// x += v dt.
+template <bool Drift, class T>
+inline void leapfrog_update(std::size_t n, const T* __restrict f, const T* __restrict inv_m, T* __restrict v,
+                            T* __restrict x, T lambda, T dt) noexcept {
   const T half_dt = T(0.5) * dt;
 #pragma GCC ivdep
   for (std::size_t s = 0; s < n; ++s) {
@@ -107,26 +108,21 @@ inline void kick_drift_midstep(std::size_t n, const T* __restrict f, const T* __
       T a = f[k] * im;
       a *= cundall_factor(a * (v[k] + half_dt * a), lambda);
       v[k] += dt * a;
-      x[k] += dt * v[k];
+      if constexpr (Drift) x[k] += dt * v[k];
     }
   }
 }
 
+/// Leapfrog kick and drift of the spheres' translation.
+template <class T>
+inline void kick_drift_midstep(std::size_t n, const T* f, const T* inv_m, T* v, T* x, T lambda, T dt) noexcept {
+  leapfrog_update<true>(n, f, inv_m, v, x, lambda, dt);
+}
+
 /// The kick alone (angular velocities: orientations are advanced apart, when needed).
 template <class T>
-inline void kick_midstep(std::size_t n, const T* __restrict t, const T* __restrict inv_i, T* __restrict w,
-                         T lambda, T dt) noexcept {
-  const T half_dt = T(0.5) * dt;
-#pragma GCC ivdep
-  for (std::size_t s = 0; s < n; ++s) {
-    const T ii = inv_i[s];
-    for (std::size_t c = 0; c < 3; ++c) {
-      const std::size_t k = 3 * s + c;
-      T a = t[k] * ii;
-      a *= cundall_factor(a * (w[k] + half_dt * a), lambda);
-      w[k] += dt * a;
-    }
-  }
+inline void kick_midstep(std::size_t n, const T* t, const T* inv_i, T* w, T lambda, T dt) noexcept {
+  leapfrog_update<false>(n, t, inv_i, w, static_cast<T*>(nullptr), lambda, dt);
 }
 
 /// The same rule with the current velocity (velocity Verlet, symplectic Euler).
