@@ -111,7 +111,7 @@ class yade_cohesive_batch_set {
   /// The bonds are taken in blocks of `block` (64): a gather loop reads the two spheres' state of
   /// each bond into contiguous block arrays, the arithmetic runs over them with unit stride (so
   /// it vectorises without gathers and with fewer live registers), and a scatter loop adds the
-  /// block's forces to the spheres. The block arrays (about 11 kB in double) stay in L1; the
+  /// block's forces to the spheres. The block arrays (33 columns of 64, 17 kB in double) stay in L1; the
   /// unblocked loop wrote every output to memory and read it back (docs/performance.md).
   template <class Criterion, class Sink>
   void step_all(const typename law::params_type& p, const sphere_view<T>& sv, T dt, const Criterion& crit,
@@ -127,7 +127,7 @@ class yade_cohesive_batch_set {
       kernel(p, dt, holds, s0, n);
       scatter(p, sv, dt, crit, out, sink, s0, n, acc);
     }
-    acc.flush(out);
+    add_share(out, acc.cur, acc.f, acc.t);
   }
 
  private:
@@ -149,18 +149,19 @@ class yade_cohesive_batch_set {
   };
   T* col(column c) noexcept { return scratch_.data() + std::size_t{c} * block; }
 
-  // Running sum of the forces and torques on the current sphere i of the scatter loop.
+  static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  // The scatter's running sum of sphere `cur`'s share, carried from one block to the next.
   struct scatter_state {
-    std::uint32_t cur = std::numeric_limits<std::uint32_t>::max();
+    std::uint32_t cur = none;
     T f[3] = {T(0), T(0), T(0)}, t[3] = {T(0), T(0), T(0)};
-    void flush(const force_view<T>& out) noexcept {
-      if (cur == std::numeric_limits<std::uint32_t>::max()) return;
-      const std::size_t i = 3 * std::size_t{cur};
-      out.f[i] += f[0], out.f[i + 1] += f[1], out.f[i + 2] += f[2];
-      if (out.t) out.t[i] += t[0], out.t[i + 1] += t[1], out.t[i + 2] += t[2];
-      f[0] = f[1] = f[2] = t[0] = t[1] = t[2] = T(0);
-    }
   };
+  // Adds a running sum to sphere s (none: nothing to add).
+  static void add_share(const force_view<T>& out, std::uint32_t s, const T (&f)[3], const T (&t)[3]) noexcept {
+    if (s == none) return;
+    const std::size_t i = 3 * std::size_t{s};
+    out.f[i] += f[0], out.f[i + 1] += f[1], out.f[i + 2] += f[2];
+    if (out.t) out.t[i] += t[0], out.t[i + 1] += t[1], out.t[i + 2] += t[2];
+  }
 
   void store(std::size_t b, const bond_type& c, const state_type& s) {
     kn_[b] = c.kn, ks_[b] = c.ks, an_[b] = c.normal_adhesion, as_[b] = c.shear_adhesion;
@@ -246,7 +247,7 @@ class yade_cohesive_batch_set {
   // The gather of u, v and w for four bonds at a time (double, rotations): each sphere's three
   // components come in one masked load (no fault past the last sphere), and a 4 x 4 transpose
   // turns four bonds' differences into the block's columns. A compiler's gathers need one
-  // instruction per component and were the most expensive part of the step (docs/performance.md).
+  // instruction per component and cost as much as the kernel (docs/performance.md).
   // Returns the number of bonds gathered (a multiple of four); the scalar loop does the rest.
   std::size_t gather4(const sphere_view<T>& sv, std::size_t s0, std::size_t n)
     requires std::is_same_v<T, double>
@@ -462,15 +463,11 @@ class yade_cohesive_batch_set {
     // The running sums live in registers within the block (through memory, each addition waited
     // for the previous one's store).
     std::uint32_t cur = acc.cur;
-    T fi0 = acc.f[0], fi1 = acc.f[1], fi2 = acc.f[2], ti0 = acc.t[0], ti1 = acc.t[1], ti2 = acc.t[2];
+    T fi[3] = {acc.f[0], acc.f[1], acc.f[2]}, ti[3] = {acc.t[0], acc.t[1], acc.t[2]};
     for (std::size_t k = 0; k < n; ++k) {
       if (bi[k] != cur) {
-        if (cur != std::numeric_limits<std::uint32_t>::max()) {
-          const std::size_t i = 3 * std::size_t{cur};
-          f[i] += fi0, f[i + 1] += fi1, f[i + 2] += fi2;
-          if (tq) tq[i] += ti0, tq[i + 1] += ti1, tq[i + 2] += ti2;
-        }
-        fi0 = fi1 = fi2 = ti0 = ti1 = ti2 = T(0);
+        add_share(out, cur, fi, ti);
+        fi[0] = fi[1] = fi[2] = ti[0] = ti[1] = ti[2] = T(0);
         cur = bi[k];
       }
       if (flag[k] != T(0)) {  // breaking, opening, sliding or under a criterion without the shortcut
@@ -486,15 +483,15 @@ class yade_cohesive_batch_set {
         continue;
       }
       const std::size_t j = 3 * std::size_t{bj[k]};
-      fi0 += ox[k], fi1 += oy[k], fi2 += oz[k];
+      fi[0] += ox[k], fi[1] += oy[k], fi[2] += oz[k];
       f[j] -= ox[k], f[j + 1] -= oy[k], f[j + 2] -= oz[k];
       if (tq) {
-        ti0 += t1x[k], ti1 += t1y[k], ti2 += t1z[k];
+        ti[0] += t1x[k], ti[1] += t1y[k], ti[2] += t1z[k];
         tq[j] += t2x[k], tq[j + 1] += t2y[k], tq[j + 2] += t2z[k];
       }
     }
     acc.cur = cur;
-    acc.f[0] = fi0, acc.f[1] = fi1, acc.f[2] = fi2, acc.t[0] = ti0, acc.t[1] = ti1, acc.t[2] = ti2;
+    std::copy_n(fi, 3, acc.f), std::copy_n(ti, 3, acc.t);
   }
 
   std::vector<std::uint32_t> i_, j_, id_;
