@@ -9,12 +9,13 @@
 // Why: at the paper's platen speed the explicit solver needs millions of time steps per test.
 // The load is slow enough to be quasi-static, so one may instead
 //   - FIRE (Bitzek et al. 2006): move the platen by small increments and relax the grain to
-//     equilibrium after each (crush/solve/fire.hpp); same nonlinear laws, no inertia;
+//     equilibrium after each (crush/solve/fire.hpp); same nonlinear laws; the bonds that break
+//     at an equilibrium release their load by the explicit dynamics at fixed platen;
 //   - the event-driven solver (Rots et al. 2008, sequentially linear analysis): the bonded network
 //     is linear between two breaks, so the platen displacement of the next break is found
 //     exactly, the factorised stiffness matrix updated by rank-1 changes (crush/solve/event_driven.hpp;
 //     docs/event-driven.md). On the paper's particle with moments (--full, 2 shared cores): FIRE 38 s,
-//     the event-driven solver 7 s.
+//     the event-driven solver 7 s (measured before the FIRE mend of 2026-12-13).
 // All three need the bending and twisting moments: without them, the network left after the
 // flaws break is a mechanism (docs/engine.md).
 #include <crush/agglomerate/bonds.hpp>
@@ -82,8 +83,11 @@ int main(int argc, char** argv) try {
   }
 
   // 2. FIRE: load steps of increment_strain x d; each relaxed until the largest residual force
-  //    is below force_tolerance x (kn x increment). The flaws break at the onset (as they do
-  //    within nanometres in an explicit run at any speed; docs/engine.md).
+  //    is below force_tolerance x (kn x increment), every evaluation starting from the springs'
+  //    history at the last equilibrium (the relaxation's path must not enter the incremental
+  //    shear springs); the avalanche after a break runs the explicit damped dynamics at fixed
+  //    platen (docs/theory.md). The flaws break at the onset (as they do within nanometres in an
+  //    explicit run at any speed; docs/engine.md).
   crush::fire_relaxation fire;
   fire.options.increment_strain = 2e-5;
   const crush::diametral_test<scene, crush::fire_relaxation> fire_test(grain, params, opts, fire);

@@ -184,6 +184,8 @@ struct campaign_command {
     if (engine.solver == "fire") {
       p.set("--fire-increment", engine.fire_increment);
       p.set("--fire-tolerance", engine.fire_tolerance);
+      p.set("--fire-avalanche", engine.fire_avalanche);
+      p.set("--fire-history", engine.fire_history);
     }
     if (engine.solver == "event") {
       p.set("--event-avalanche", engine.event_avalanche);

@@ -110,6 +110,11 @@ struct test_command {
       j["stability_limit"] = number(static_cast<double>(r.stability_limit));
       j["wall_seconds"] = r.wall_seconds;
       j["stop_reason"] = to_string(r.reason);
+      if (engine.solver == "fire") {  // force evaluations: what a FIRE test costs
+        j["solver_iterations"] = r.solver_iterations;
+        j["solver_dynamic_steps"] = r.solver_dynamic_steps;
+        j["solver_unconverged"] = r.solver_unconverged;
+      }
       j["strengths"] = source;
       j["precision"] = engine.precision;
       j["solver"] = engine.solver;

@@ -39,12 +39,14 @@ struct engine_options {
   bool seat = false;
   double fire_increment = fire_options{}.increment_strain;
   double fire_tolerance = fire_options{}.force_tolerance;
+  std::string fire_avalanche = "dynamic";
+  std::string fire_history = "committed";
   std::string event_avalanche = "most-overloaded";
   std::string event_broken = "removed";
 
   /// The defaults of the commands that run many tests (campaign, calibrate, study): the
   /// event-driven solver with bond moments, the only engine fast enough for the paper's 600-test
-  /// samples on two cores (1.9 CPU s per test in the 600-test main job; FIRE 20-60 s, explicit
+  /// samples on two cores (1.9 CPU s per test in the 600-test main job; FIRE 13-32 s, explicit
   /// with moments about 250 s: docs/campaign.md)
   /// and one whose accuracy docs/speed-accuracy.md measures. Without moments the bonded network
   /// left after the flaws break is a mechanism (docs/engine.md). `crush test` keeps the paper's
@@ -86,6 +88,14 @@ struct engine_options {
         ->capture_default_str();
     app->add_option("--fire-tolerance", fire_tolerance, "FIRE equilibrium tolerance (relative residual force)")
         ->capture_default_str();
+    app->add_option("--fire-avalanche", fire_avalanche,
+                    "FIRE: the bonds that break at an equilibrium release their load by relaxation "
+                    "(quasi-static) or by the explicit damped dynamics at fixed platen (dynamic)")
+        ->check(CLI::IsMember({"quasi-static", "dynamic"}))->capture_default_str();
+    app->add_option("--fire-history", fire_history,
+                    "FIRE: every force evaluation starts from the spring history of the last "
+                    "equilibrium (committed), or every iteration updates it (iterative)")
+        ->check(CLI::IsMember({"committed", "iterative"}))->capture_default_str();
     app->add_option("--failure", failure, "Failure criterion")
         ->check(CLI::IsMember({"tension-or-shear", "tension-and-shear", "linear-sum"}))->capture_default_str();
     app->add_option("--bond-reference", reference,
@@ -124,6 +134,9 @@ struct engine_options {
     s.event.broken = event_broken == "contact" ? broken_bond_rule::contact : broken_bond_rule::removed;
     s.fire.increment_strain = fire_increment;
     s.fire.force_tolerance = fire_tolerance;
+    s.fire.dynamic_avalanche = fire_avalanche == "dynamic";
+    s.fire.committed_history = fire_history == "committed";
+    s.fire.avalanche_damping = damping;  // the explicit solver's damping, for the same dynamics
     s.damping = static_cast<T>(damping);
     s.test.velocity = static_cast<T>(velocity);
     s.test.dt = static_cast<T>(dt);

@@ -191,6 +191,11 @@ inline std::vector<study_point> make_study_points(const std::string& name, const
       c.engine.fire_tolerance = 10 * tol0;
     }
     {
+      campaign_command& c = eng("fire-quasi-static", "fire quasi-static avalanche");
+      c.engine.solver = "fire";
+      c.engine.fire_avalanche = "quasi-static";
+    }
+    {
       campaign_command& c = eng("event", "event most-overloaded");
       c.engine.solver = "event";
     }

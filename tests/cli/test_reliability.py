@@ -249,7 +249,8 @@ class TestOptions(CrushTestCase):
 
     def test_solver_choices(self):
         for opt, v in (("--solver", "rk4"), ("--failure", "both"), ("--bond-reference", "none"),
-                       ("--precision", "half"), ("--distribution", "normal")):
+                       ("--precision", "half"), ("--distribution", "normal"), ("--fire-avalanche", "none"),
+                       ("--fire-history", "total")):
             self.bad(opt, v, [opt, v])
         self.bad("--solver", "fire", "--fire-increment", "0", ["FIRE increment (strain) must be finite and > 0"])
         self.bad("--solver", "fire", "--fire-tolerance", "-1", ["FIRE force tolerance must be finite and > 0"])

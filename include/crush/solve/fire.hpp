@@ -13,6 +13,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace crush {
@@ -29,10 +30,16 @@ struct fire_options {
   double f_alpha = 0.99;            ///< FIRE f_alpha: decay of the mixing weight
   double dt_max_factor = 0.9;       ///< dt_max = this x the stability limit of undamped leapfrog
   bool extrapolate = true;          ///< start each load step from the last step's displacement field
+  /// Every force evaluation of a relaxation starts from the history of the last equilibrium
+  /// (one incremental step by the whole motion since), so the relaxation's path does not enter
+  /// the incremental springs (shear); false: every FIRE iteration updates the history.
+  bool committed_history = true;
   /// Avalanches: true lets the bonds that break at an equilibrium release their load through the
   /// explicit damped dynamics at fixed platen (leapfrog, Cundall damping, breakage on), as an
-  /// explicit run does in the limit of zero platen speed; false (quasi-static) relaxes between breaks.
-  bool dynamic_avalanche = false;
+  /// explicit run does in the limit of zero platen speed; false (quasi-static) relaxes between
+  /// breaks. Default true: on the 60-sphere grain (20 seeds) it gives the explicit reference's
+  /// sigma_0 to +3 %, the quasi-static avalanche +32 % (docs/speed-accuracy.md).
+  bool dynamic_avalanche = true;
   double avalanche_damping = 0.2;       ///< the explicit solver's damping, for the same dynamics
   std::size_t avalanche_quiet_steps = 2000;  ///< dynamics end after this many steps without a break
   std::size_t avalanche_max_steps = 2000000;  ///< a dynamic avalanche longer than this throws
@@ -78,7 +85,7 @@ struct fire_relaxation {
  private:
   // The last load step's increments of displacement and rotation of every sphere (m, rad), for
   // the extrapolated start of the next one. Type-erased to double: the solver is not a template.
-  std::vector<double> du_, dtheta_, theta_;
+  std::vector<double> du_, dtheta_, theta_, theta_base_;
 
  public:
 
@@ -98,6 +105,17 @@ struct fire_relaxation {
     scene.set_top_offset(offset);
     ++counters.load_steps;
     std::vector<vec3<T>> u_start = p.u;
+    const bool committed = options.committed_history;
+    // Committed history: the state of the last equilibrium (positions, orientations, every
+    // spring's history); each force evaluation starts from it (trial = base, one incremental
+    // step by the whole motion since), as an implicit solver's return mapping does.
+    std::optional<Scene> base, trial;
+    if (committed) {
+      scene.update_neighbors();  // a clean candidate list, or every trial copied from base rebuilds it
+      base.emplace(scene);
+      trial.emplace(scene);
+      theta_base_.assign(Scene::features.rotations ? 3 * n : 0, 0.0);
+    }
     if (options.extrapolate && du_.size() == 3 * n) {
       // Predictor: move every sphere by the last step's increment, as one pseudo time step of
       // length dt0 (the incremental bond law sees the motion through v dt and w dt).
@@ -110,35 +128,66 @@ struct fire_relaxation {
                            static_cast<T>(dtheta_[3 * s + 2])) / dt0;
       }
       detail::rotate_orientations(p, dt0);
-      scene.update_neighbors();
-      scene.compute_forces(dt0);
-      ++counters.iterations;
+      if (committed) {
+        if constexpr (Scene::features.rotations) theta_base_ = dtheta_;
+      } else {
+        scene.update_neighbors();
+        scene.compute_forces(dt0);
+        ++counters.iterations;
+      }
     }
-    if constexpr (Scene::features.rotations) theta_.assign(3 * n, 0.0);
+    // theta_ collects this load step's whole rotation, the predictor's included (as du_ does
+    // for the translation), so that the next predictor extrapolates the whole increment.
+    if constexpr (Scene::features.rotations) {
+      if (options.extrapolate && dtheta_.size() == 3 * n) theta_ = dtheta_;
+      else theta_.assign(3 * n, 0.0);
+    }
+    bool any_broke = false;
     for (std::size_t round = 0;; ++round) {
       if (round >= options.max_avalanche)
         throw numerical_error(detail::cat("FIRE: the avalanche at platen displacement ", -offset,
                                           " m did not end after ", round, " relaxations"));
-      relax(scene, dt0, limit, force_scale);
+      if (committed) {
+        relax(scene, dt0, limit, force_scale, [&](T) -> const Scene& {
+          evaluate_from(*base, *trial, scene, dt0);
+          return *trial;
+        });
+        scene = std::move(*trial);  // commit the equilibrium's history
+        trial.emplace(scene);
+      } else {
+        relax(scene, dt0, limit, force_scale, [&](T dt_used) -> const Scene& {
+          scene.update_neighbors();
+          scene.compute_forces(dt_used);  // shear increments: v dt of the last position update
+          return scene;
+        });
+      }
       // At equilibrium and at rest, test every bond once: all overloaded ones break together.
       stop(scene);
       const std::size_t before = scene.new_breaks().size();
       scene.set_breakage(true);
       scene.compute_forces(dt0);
-      if (scene.new_breaks().size() == before) {
-        scene.set_breakage(false);
-        break;
-      }
-      if (options.dynamic_avalanche) avalanche(scene, dt0, offset);
+      const bool broke = scene.new_breaks().size() != before;
+      if (broke && options.dynamic_avalanche) avalanche(scene, dt0, offset);
       scene.set_breakage(false);
+      if (committed) {
+        scene.update_neighbors();
+        *base = scene;
+        std::fill(theta_base_.begin(), theta_base_.end(), 0.0);
+      }
+      any_broke = any_broke || broke;
+      if (!broke) break;
     }
-    du_.resize(3 * n);
-    for (std::size_t s = 0; s < n; ++s)
-      for (int k = 0; k < 3; ++k) du_[3 * s + static_cast<std::size_t>(k)] = static_cast<double>(p.u[s][k] - u_start[s][k]);
-    if constexpr (Scene::features.rotations) {
-      // theta_ holds the rotation of the relaxations only; the predictor's own rotation was
-      // applied before theta_ was reset, so the next predictor's increment is theta_ as it is.
-      dtheta_ = theta_;
+    if (any_broke) {
+      // The motion of a load step with breaks is no prediction of the next one: it holds the
+      // release of the broken bonds (and, after a dynamic avalanche, the flight of fragments,
+      // which an extrapolation would carry on step after step).
+      du_.clear();
+      dtheta_.clear();
+    } else {
+      du_.resize(3 * n);
+      for (std::size_t s = 0; s < n; ++s)
+        for (int k = 0; k < 3; ++k) du_[3 * s + static_cast<std::size_t>(k)] = static_cast<double>(p.u[s][k] - u_start[s][k]);
+      if constexpr (Scene::features.rotations) dtheta_ = theta_;
     }
     scene.advance_step_counter();
   }
@@ -179,9 +228,33 @@ struct fire_relaxation {
       for (auto& w : p.w) w.setZero();
   }
 
+  // The state of the last equilibrium `base`, moved to the current positions and orientations
+  // of `scene` in one pseudo step of length dt0, gives the forces (into `trial`, then `scene`).
   template <class Scene>
+  void evaluate_from(const Scene& base, Scene& trial, Scene& scene, typename Scene::value_type dt0) {
+    trial = base;
+    auto& tp = trial.particles();
+    auto& p = scene.particles();
+    const auto& bp = base.particles();
+    const std::size_t n = p.size();
+    for (std::size_t s = 0; s < n; ++s) {
+      tp.u[s] = p.u[s];
+      tp.v[s] = (p.u[s] - bp.u[s]) / dt0;
+    }
+    if constexpr (Scene::features.rotations)
+      for (std::size_t s = 0; s < n; ++s)
+        for (int k = 0; k < 3; ++k)
+          tp.w[s][k] = static_cast<typename Scene::value_type>(theta_base_[3 * s + static_cast<std::size_t>(k)]) / dt0;
+    if constexpr (Scene::particles_type::has_orientations) tp.q = p.q;
+    trial.update_neighbors();
+    trial.compute_forces(dt0);
+    p.f = tp.f;
+    if constexpr (Scene::features.rotations) p.torque = tp.torque;
+  }
+
+  template <class Scene, class Evaluate>
   void relax(Scene& scene, typename Scene::value_type dt0, typename Scene::value_type limit,
-             typename Scene::value_type force_scale) {
+             typename Scene::value_type force_scale, Evaluate&& evaluate) {
     using T = typename Scene::value_type;
     auto& p = scene.particles();
     const std::size_t n = p.size();
@@ -191,12 +264,11 @@ struct fire_relaxation {
     stop(scene);
     ++counters.relaxations;
     for (std::size_t it = 0;; ++it) {
-      scene.update_neighbors();
-      scene.compute_forces(dt_used);  // shear increments: v dt of the last position update
+      const Scene& forces = evaluate(dt_used);
       ++counters.iterations;
       // Equilibrium: every sphere's net force (and torque over its radius) below the tolerance.
       const T tol = static_cast<T>(options.force_tolerance) *
-                    std::max({force_scale, scene.force_top(), scene.force_bottom()});
+                    std::max({force_scale, forces.force_top(), forces.force_bottom()});
       T worst2 = T(0), power = T(0), v2 = T(0), f2 = T(0), w2 = T(0), t2 = T(0);
       for (std::size_t s = 0; s < n; ++s) {
         worst2 = std::max(worst2, p.f[s].squaredNorm());
@@ -241,7 +313,11 @@ struct fire_relaxation {
       if constexpr (Scene::features.rotations)
         for (std::size_t s = 0; s < n; ++s) {
           p.w[s] += dt * p.inv_inertia[s] * p.torque[s];
-          for (int k = 0; k < 3; ++k) theta_[3 * s + static_cast<std::size_t>(k)] += static_cast<double>(dt * p.w[s][k]);
+          for (int k = 0; k < 3; ++k) {
+            const double dth = static_cast<double>(dt * p.w[s][k]);
+            theta_[3 * s + static_cast<std::size_t>(k)] += dth;
+            if (!theta_base_.empty()) theta_base_[3 * s + static_cast<std::size_t>(k)] += dth;
+          }
         }
       detail::rotate_orientations(p, dt);
       dt_used = dt;

@@ -205,6 +205,12 @@ TEST_CASE("files: describe_setup knows every field of test_setup", "[campaign][f
   const std::string fire = text(s);
   s.fire.force_tolerance *= 2;
   CHECK(text(s) != fire);
+  s.fire.force_tolerance = base.fire.force_tolerance;
+  s.fire.committed_history = !base.fire.committed_history;
+  CHECK(text(s) != fire);
+  s.fire.committed_history = base.fire.committed_history;
+  s.fire.dynamic_avalanche = !base.fire.dynamic_avalanche;
+  CHECK(text(s) != fire);
   s = base;
   s.seat = true;
   CHECK(text(s) != text(base));

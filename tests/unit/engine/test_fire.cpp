@@ -97,3 +97,55 @@ TEST_CASE("FIRE: the avalanche breaks bonds at fixed displacement; onset flaws",
   for (const auto& b : qlog.events) q_at_zero += (b.step == 0);
   CHECK(q_at_zero < flaws);  // at zero load no bond is in tension: none breaks
 }
+
+TEST_CASE("FIRE: with committed history the equilibrium does not depend on the relaxation's path",
+          "[engine][fire]") {
+  // The shear springs are incremental (YADE): were every FIRE iteration to update their history,
+  // the state at an equilibrium would depend on the zig-zag path of the relaxation (on the paper's
+  // law and a 60-sphere grain the first break moved by up to 25 % with the FIRE constants;
+  // docs/speed-accuracy.md). Each evaluation starts from the last equilibrium's history instead,
+  // so the equilibrium is a function of the platen displacement. Two relaxations with different
+  // FIRE constants (different paths) to a tight tolerance must then agree: the force at every
+  // load step before the first break to 1e-6 relative or 1e-9 N (1e-5 of the force scale kn x
+  // increment, about 1e-4 N here; measured: 1e-4 relative at tolerance 1e-6, shrinking with it), and the first break at the same load step give or take one (a bond within the
+  // tolerance of its threshold may go either way; measured: 222 and 225 at tolerance 1e-8, 223 and
+  // 223 at 1e-10).
+  auto g = test::small_grain<double>(5);
+  seat_stably(g);
+  using S = scene<double, yade_features, yade_cohesive<double, true>, tension_or_shear>;
+  test_options<double> o;
+  o.max_strain = 0.03;
+  o.stop_drop = 0;
+  o.break_flaws_at_onset = false;
+  const auto st = test::uniform_strengths(g.bond_count(), 9e-4, 9e-4);
+  struct outcome {
+    std::vector<double> force;
+    std::uint64_t first_break;
+  };
+  auto run = [&](double alpha_start, double f_inc) {
+    fire_relaxation fire;
+    fire.options.increment_strain = 1e-4;
+    fire.options.force_tolerance = 1e-10;
+    fire.options.alpha_start = alpha_start;
+    fire.options.f_inc = f_inc;
+    REQUIRE(fire.options.committed_history);  // the default
+    diametral_test<S, fire_relaxation> t(g, {}, o, fire);
+    force_curve<double> curve;
+    curve.every = 1;
+    break_log<double> log;
+    t.run(st, observers(curve, log));
+    REQUIRE_FALSE(log.events.empty());
+    outcome r{{}, log.events.front().step};
+    for (const auto& pt : curve.points) r.force.push_back(pt.force_top);
+    return r;
+  };
+  const outcome a = run(0.1, 1.1), b = run(0.3, 1.02);
+  INFO("first break at load step " << a.first_break << " and " << b.first_break);
+  CHECK((a.first_break + 1 >= b.first_break && b.first_break + 1 >= a.first_break));
+  const std::uint64_t before = std::min(a.first_break, b.first_break);
+  REQUIRE(before > 3);  // the test must load the grain before its first break
+  for (std::uint64_t k = 1; k < before; ++k) {
+    INFO("load step " << k);
+    CHECK(a.force[k] == Approx(b.force[k]).epsilon(1e-6).margin(1e-9));
+  }
+}
