@@ -14,8 +14,8 @@
 //   - the event-driven solver (Rots et al. 2008, sequentially linear analysis): the bonded network
 //     is linear between two breaks, so the platen displacement of the next break is found
 //     exactly, the factorised stiffness matrix updated by rank-1 changes (crush/solve/event_driven.hpp;
-//     docs/event-driven.md). On the paper's particle with moments (--full, 2 shared cores): FIRE 38 s,
-//     the event-driven solver 7 s (measured before the FIRE mend of 2026-12-13).
+//     docs/event-driven.md). On the paper's particle with moments (--full, 2 shared cores, 2026-12-13):
+//     FIRE 11 s, the event-driven solver 2 s.
 // All three need the bending and twisting moments: without them, the network left after the
 // flaws break is a mechanism (docs/engine.md).
 #include <crush/agglomerate/bonds.hpp>

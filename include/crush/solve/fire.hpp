@@ -13,7 +13,8 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
-#include <optional>
+#include <any>
+#include <utility>
 #include <vector>
 
 namespace crush {
@@ -86,6 +87,23 @@ struct fire_relaxation {
   // The last load step's increments of displacement and rotation of every sphere (m, rad), for
   // the extrapolated start of the next one. Type-erased to double: the solver is not a template.
   std::vector<double> du_, dtheta_, theta_, theta_base_;
+  // Committed history: the scene at the last equilibrium and the trial scene of an evaluation,
+  // kept from one load step to the next (type-erased: the solver is not a template) so that
+  // their copies reuse their storage instead of allocating a scene per load step.
+  template <class Scene>
+  struct committed_scenes {
+    Scene base, trial;
+  };
+  std::any committed_;
+
+  template <class Scene>
+  committed_scenes<Scene>& committed_from(const Scene& scene) {
+    if (auto* c = std::any_cast<committed_scenes<Scene>>(&committed_)) {
+      c->base = scene;
+      return *c;
+    }
+    return committed_.emplace<committed_scenes<Scene>>(committed_scenes<Scene>{scene, scene});
+  }
 
  public:
 
@@ -109,11 +127,10 @@ struct fire_relaxation {
     // Committed history: the state of the last equilibrium (positions, orientations, every
     // spring's history); each force evaluation starts from it (trial = base, one incremental
     // step by the whole motion since), as an implicit solver's return mapping does.
-    std::optional<Scene> base, trial;
+    committed_scenes<Scene>* c = nullptr;
     if (committed) {
       scene.update_neighbors();  // a clean candidate list, or every trial copied from base rebuilds it
-      base.emplace(scene);
-      trial.emplace(scene);
+      c = &committed_from(scene);
       theta_base_.assign(Scene::features.rotations ? 3 * n : 0, 0.0);
     }
     if (options.extrapolate && du_.size() == 3 * n) {
@@ -149,11 +166,12 @@ struct fire_relaxation {
                                           " m did not end after ", round, " relaxations"));
       if (committed) {
         relax(scene, dt0, limit, force_scale, [&](T) -> const Scene& {
-          evaluate_from(*base, *trial, scene, dt0);
-          return *trial;
+          evaluate_from(c->base, c->trial, scene, dt0);
+          return c->trial;
         });
-        scene = std::move(*trial);  // commit the equilibrium's history
-        trial.emplace(scene);
+        // Commit the equilibrium's history: the scene takes the last evaluation's state (same
+        // positions); what the trial gets back is overwritten by the next evaluation.
+        std::swap(scene, c->trial);
       } else {
         relax(scene, dt0, limit, force_scale, [&](T dt_used) -> const Scene& {
           scene.update_neighbors();
@@ -171,7 +189,7 @@ struct fire_relaxation {
       scene.set_breakage(false);
       if (committed) {
         scene.update_neighbors();
-        *base = scene;
+        c->base = scene;
         std::fill(theta_base_.begin(), theta_base_.end(), 0.0);
       }
       any_broke = any_broke || broke;
