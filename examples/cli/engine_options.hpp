@@ -136,7 +136,6 @@ struct engine_options {
     s.fire.force_tolerance = fire_tolerance;
     s.fire.dynamic_avalanche = fire_avalanche == "dynamic";
     s.fire.committed_history = fire_history == "committed";
-    s.fire.avalanche_damping = damping;  // the explicit solver's damping, for the same dynamics
     s.damping = static_cast<T>(damping);
     s.test.velocity = static_cast<T>(velocity);
     s.test.dt = static_cast<T>(dt);

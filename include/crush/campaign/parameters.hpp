@@ -258,7 +258,6 @@ void describe_setup(const test_setup<T>& s, campaign_parameters& p) {
     p.set("setup.fire.extrapolate", s.fire.extrapolate);
     p.set("setup.fire.committed_history", s.fire.committed_history);
     p.set("setup.fire.dynamic_avalanche", s.fire.dynamic_avalanche);
-    p.set("setup.fire.avalanche_damping", s.fire.avalanche_damping);
     p.set("setup.fire.avalanche_quiet_steps", static_cast<std::uint64_t>(s.fire.avalanche_quiet_steps));
     p.set("setup.fire.max_iterations", static_cast<std::uint64_t>(s.fire.max_iterations));
     p.set("setup.fire.max_avalanche", static_cast<std::uint64_t>(s.fire.max_avalanche));
