@@ -5,15 +5,19 @@ The bond strengths of test k depend on the master seed and k only (docs/campaign
 campaigns with the same --seed and particle see the same bond samples test by test. For each
 candidate against the reference this prints, over the tests both finished: the relative error of
 the peak force per test |F - F_ref| / F_ref (median and 90th percentile, type-7 quantiles, as
-`crush study tradeoff`), the signed median error, the Weibull fits of both on those tests
+`crush study tradeoff`), the signed median error, the paired bias (the mean of ln(F / F_ref) with its 90 % t interval:
+the per-seed pairing removes the bond samples' scatter, so this resolves a shift of the strength
+scale far below the Weibull bounds), the Weibull fits of both on those tests
 (`crush fit --json`: MLE, 90 % pivotal bounds), and the mean wall time per test (timings.csv).
 
 Usage:
   python3 benchmarks/compare_solvers.py --crush build/bin/crush --reference DIR CANDIDATE_DIR [...]
+(each DIR a campaign directory, or a results.csv kept from one, as in docs/data/fire-quiet/)
 """
 import argparse
 import csv
 import json
+import math
 import os
 import subprocess
 import statistics
@@ -21,11 +25,14 @@ import sys
 
 
 def read_results(d):
-    with open(os.path.join(d, "results.csv")) as f:
+    """A campaign directory's results.csv, or a kept copy of one given as the file itself."""
+    with open(d if os.path.isfile(d) else os.path.join(d, "results.csv")) as f:
         return {int(r["index"]): r for r in csv.DictReader(f)}
 
 
 def mean_time(d, keep):
+    if os.path.isfile(d):
+        return float("nan")  # a kept results.csv has no timings
     with open(os.path.join(d, "timings.csv")) as f:
         t = [float(r["wall_seconds"]) for r in csv.DictReader(f) if int(r["index"]) in keep]
     return sum(t) / len(t) if t else float("nan")
@@ -43,6 +50,24 @@ def p90(x):
     return statistics.quantiles(x, n=10, method="inclusive")[8]
 
 
+def t95(nu):
+    """The 95th percentile of Student's t with nu degrees of freedom (Cornish-Fisher expansion,
+    Abramowitz & Stegun 26.7.5; within 0.5 % of the exact value for nu >= 5: 2.006 against 2.015 at nu = 5, 1.714 at 23)."""
+    z = statistics.NormalDist().inv_cdf(0.95)
+    return z + (z**3 + z) / (4 * nu) + (5 * z**5 + 16 * z**3 + 3 * z) / (96 * nu**2)
+
+
+def paired_bias(fc, fr):
+    """Mean of ln(F / F_ref) over the seeds with its 90 % t interval (two-sided); pairs with a
+    zero peak (no log) are left out of it."""
+    d = [math.log(c / r) for c, r in zip(fc, fr) if c > 0 and r > 0]
+    if len(d) < 2:
+        return "n/a"
+    mean = statistics.fmean(d)
+    half = t95(len(d) - 1) * statistics.stdev(d) / math.sqrt(len(d))
+    return f"{mean:+.3f} ({mean - half:+.3f} to {mean + half:+.3f})"
+
+
 def describe(fitted):
     m, mb, s0, sb = fitted["m"], fitted["m_bounds"], fitted["sigma0"], fitted["sigma0_bounds"]
     return f"{m:.2f} ({mb[0]:.2f}-{mb[1]:.2f})", f"{s0 / 1e3:.1f} ({sb[0] / 1e3:.1f}-{sb[1] / 1e3:.1f})"
@@ -56,8 +81,8 @@ def main():
     args = ap.parse_args()
     ref = read_results(args.reference)
     print("| campaign | tests | time per test (s) | peak error, median | peak error, 90th pct | "
-          "signed error, median | m (90 %) | reference m (90 %) | sigma_0 kPa (90 %) | reference sigma_0 kPa (90 %) |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "signed error, median | paired bias, mean ln(F/F_ref) (90 %) | m (90 %) | reference m (90 %) | sigma_0 kPa (90 %) | reference sigma_0 kPa (90 %) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for d in args.candidates:
         cand = read_results(d)
         common = sorted(set(ref) & set(cand))
@@ -73,7 +98,7 @@ def main():
         mc, sc = describe(fit(args.crush, [float(cand[k]["sigma_Pa"]) for k in common]))
         mr, sr = describe(fit(args.crush, [float(ref[k]["sigma_Pa"]) for k in common]))
         print(f"| {d} | {len(common)} | {mean_time(d, set(common)):.3g} | {statistics.median(a):.3f} | "
-              f"{p90(a):.3f} | {statistics.median(rel):+.3f} | {mc} | {mr} | {sc} | {sr} |")
+              f"{p90(a):.3f} | {statistics.median(rel):+.3f} | {paired_bias(fc, fr)} | {mc} | {mr} | {sc} | {sr} |")
 
 
 if __name__ == "__main__":

@@ -186,6 +186,7 @@ struct campaign_command {
       p.set("--fire-tolerance", engine.fire_tolerance);
       p.set("--fire-avalanche", engine.fire_avalanche);
       p.set("--fire-history", engine.fire_history);
+      p.set("--fire-quiet-steps", static_cast<std::uint64_t>(engine.fire_quiet_steps));
     }
     if (engine.solver == "event") {
       p.set("--event-avalanche", engine.event_avalanche);

@@ -41,6 +41,7 @@ struct engine_options {
   double fire_tolerance = fire_options{}.force_tolerance;
   std::string fire_avalanche = "dynamic";
   std::string fire_history = "committed";
+  std::size_t fire_quiet_steps = fire_options{}.avalanche_quiet_steps;
   std::string event_avalanche = "most-overloaded";
   std::string event_broken = "removed";
 
@@ -96,6 +97,9 @@ struct engine_options {
                     "FIRE: every force evaluation starts from the spring history of the last "
                     "equilibrium (committed), or every iteration updates it (iterative)")
         ->check(CLI::IsMember({"committed", "iterative"}))->capture_default_str();
+    app->add_option("--fire-quiet-steps", fire_quiet_steps,
+                    "FIRE dynamic avalanche: it ends after this many explicit steps without a break")
+        ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
     app->add_option("--failure", failure, "Failure criterion")
         ->check(CLI::IsMember({"tension-or-shear", "tension-and-shear", "linear-sum"}))->capture_default_str();
     app->add_option("--bond-reference", reference,
@@ -136,6 +140,7 @@ struct engine_options {
     s.fire.force_tolerance = fire_tolerance;
     s.fire.dynamic_avalanche = fire_avalanche == "dynamic";
     s.fire.committed_history = fire_history == "committed";
+    s.fire.avalanche_quiet_steps = fire_quiet_steps;
     s.damping = static_cast<T>(damping);
     s.test.velocity = static_cast<T>(velocity);
     s.test.dt = static_cast<T>(dt);

@@ -254,6 +254,8 @@ class TestOptions(CrushTestCase):
             self.bad(opt, v, [opt, v])
         self.bad("--solver", "fire", "--fire-increment", "0", ["FIRE increment (strain) must be finite and > 0"])
         self.bad("--solver", "fire", "--fire-tolerance", "-1", ["FIRE force tolerance must be finite and > 0"])
+        for v in ("0", "-3", "many"):
+            self.bad("--solver", "fire", "--fire-quiet-steps", v, ["--fire-quiet-steps", v])
 
     def test_strengths(self):
         self.bad("--distribution", "rectified-normal", "--sd", "0", ["rectified normal standard deviation"])

@@ -118,6 +118,20 @@ class TestCommand(CrushTestCase):
         self.assertUsageError(["test", "--spheres", SPHERES, "--bonds", BONDS, "--solver", "fire", "--converge-rate"],
                               "FIRE is rate-free")
 
+    def test_fire_quiet_window(self):
+        # A dynamic avalanche ends after --fire-quiet-steps explicit steps without a break, so a
+        # test with breaks has at least that many dynamic steps, and a one-step window fewer than
+        # a 3000-step one (the default is 2000: an option that did not arrive would give equal counts).
+        base = ["test", "--spheres", SPHERES, "--bonds", BONDS, "--solver", "fire", "--moments", "--seat",
+                "--max-strain", "0.03", "--json"]
+        short = run_json(*base, "--fire-quiet-steps", "1")
+        long_ = run_json(*base, "--fire-quiet-steps", "3000")
+        for r in (short, long_):
+            self.assertGreater(r["bonds_broken"], 0)
+            self.assertLessEqual(r["solver_dynamic_steps"], r["solver_iterations"])
+        self.assertGreaterEqual(long_["solver_dynamic_steps"], 3000)
+        self.assertLess(short["solver_dynamic_steps"], long_["solver_dynamic_steps"])
+
     def test_unbreakable(self):
         r = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, *FAST, "--unbreakable", "--json")
         self.assertEqual(r["bonds_broken"], 0)

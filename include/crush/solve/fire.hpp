@@ -42,7 +42,10 @@ struct fire_options {
   /// sigma_0 to +3 %, the quasi-static avalanche +32 % (docs/speed-accuracy.md).
   bool dynamic_avalanche = true;
   double avalanche_damping = 0.2;       ///< the explicit solver's damping, for the same dynamics
-  std::size_t avalanche_quiet_steps = 2000;  ///< dynamics end after this many steps without a break
+  /// A dynamic avalanche ends after this many steps without a break (about 50 P-wave crossings
+  /// of the paper's particle). 1000 or 500 are 1.3-1.4x faster but, on 72 seeds of that particle,
+  /// raise sigma_0 by 1.5-2.6 % and lower m by 9-17 % (docs/speed-accuracy.md, "The chaos floor").
+  std::size_t avalanche_quiet_steps = 2000;
   std::size_t avalanche_max_steps = 2000000;  ///< a dynamic avalanche longer than this throws
   /// Iterations per relaxation. A relaxation that does not converge in this many is counted
   /// (fire_counters::unconverged, reported in the result) and the load step goes on: once the grain
