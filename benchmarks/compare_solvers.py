@@ -97,7 +97,8 @@ def main():
         a = [abs(e) for e in rel]
         mc, sc = describe(fit(args.crush, [float(cand[k]["sigma_Pa"]) for k in common]))
         mr, sr = describe(fit(args.crush, [float(ref[k]["sigma_Pa"]) for k in common]))
-        print(f"| {d} | {len(common)} | {mean_time(d, set(common)):.3g} | {statistics.median(a):.3f} | "
+        t = mean_time(d, set(common))
+        print(f"| {d} | {len(common)} | {'-' if math.isnan(t) else f'{t:.3g}'} | {statistics.median(a):.3f} | "
               f"{p90(a):.3f} | {statistics.median(rel):+.3f} | {paired_bias(fc, fr)} | {mc} | {mr} | {sc} | {sr} |")
 
 
