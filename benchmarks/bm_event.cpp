@@ -13,6 +13,7 @@
 #include <Eigen/SparseCholesky>
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <string>
@@ -138,14 +139,21 @@ void bm_factorize_eigen(benchmark::State& state) {
   state.counters["L_nonzeros"] = static_cast<double>(ldlt.matrixL().nestedExpression().nonZeros());
 }
 
-void bm_solve(benchmark::State& state) {  // the state and its rate: two right-hand sides
+// The state and its rate: two right-hand sides, reset before each solve (solving in place again
+// and again would shrink them into subnormal numbers, which are slow). `width` 1: the column-by-
+// column sweep (sparse_ldlt::limit_supernodes), for the ratio against the supernodal one.
+void bm_solve(benchmark::State& state, std::size_t width) {
   const auto& t = intact<double>();
-  const auto& f = t.initial_factor();
-  std::vector<double> b(2 * t.unknowns(), 1.0);
+  sparse_ldlt<double> f = t.initial_factor();
+  f.limit_supernodes(width);
+  const std::vector<double> b0(2 * t.unknowns(), 1.0);
+  std::vector<double> b = b0;
   for (auto _ : state) {
+    std::copy(b0.begin(), b0.end(), b.begin());
     f.solve_in_place(b.data(), 2);
     benchmark::DoNotOptimize(b.data());
   }
+  state.counters["supernodes"] = static_cast<double>(f.supernodes());
 }
 
 // One bond's six spring terms (normal, two shear, twist, two bending) removed and put back: two
@@ -189,7 +197,10 @@ const int registered = [] {
   add("paper_test/moments/most_overloaded/refactorize", {true, avalanche_rule::most_overloaded, factor_update::refactorize});
   benchmark::RegisterBenchmark("pieces/factorize_own_ldlt", bm_factorize_own)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("pieces/factorize_eigen_simplicial_ldlt", bm_factorize_eigen)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("pieces/solve_two_rhs", bm_solve)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("pieces/solve_two_rhs", bm_solve, sparse_ldlt<double>::max_super)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("pieces/solve_two_rhs/column_sweep", bm_solve, std::size_t{1})
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("pieces/bond_rank6_remove_and_restore", bm_bond_update)->Unit(benchmark::kMillisecond);
   return 0;
 }();

@@ -145,8 +145,23 @@ class sparse_ldlt {
         }
       max_row_count_ = std::max(max_row_count_, len);
     }
+    find_supernodes(max_super);  // the solves read a supernode's row indices once
     tolerance_ = default_tolerance();
     factorized_ = false;
+  }
+
+  /// Number of supernodes of the pattern (runs of columns with nested rows, at most `max_super`
+  /// wide) that the solves go through; n if none is wider than one column.
+  std::size_t supernodes() const noexcept { return super_.empty() ? 0 : super_.size() - 1; }
+  /// The widest supernode the solves use.
+  static constexpr std::size_t max_super = 8;
+  /// Splits the supernodes to at most `width` columns (1..max_super; analyze() uses max_super).
+  /// The solves give the same bits at every width; width 1 is the plain column-by-column sweep,
+  /// kept for tests and benchmarks.
+  void limit_supernodes(std::size_t width) {
+    if (width < 1 || width > max_super)
+      throw invalid_argument(detail::cat("sparse_ldlt: supernode width ", width, " outside 1..", max_super));
+    find_supernodes(width);
   }
 
   /// Number of unknowns n.
@@ -407,8 +422,8 @@ class sparse_ldlt {
   void solve_in_place(T* b, std::size_t m) const {
     const std::size_t un = static_cast<std::size_t>(n_);
     for (std::size_t c = 0; c < m; c += 2) {
-      if (c + 1 < m) solve2(b + c * un, b + (c + 1) * un);
-      else solve1(b + c * un);
+      if (c + 1 < m) solve_rhs<2>({b + c * un, b + (c + 1) * un});
+      else solve_rhs<1>({b + c * un});
     }
   }
 
@@ -461,51 +476,114 @@ class sparse_ldlt {
  private:
   static constexpr std::size_t uz(index i) noexcept { return static_cast<std::size_t>(i); }
 
-  void solve1(T* x) const {
-    const std::size_t un = static_cast<std::size_t>(n_);
-    for (std::size_t k = 0; k < un; ++k)
-      if (pinned_[k]) x[k] = T(0);
-    for (index j = 0; j < n_; ++j) {  // L y = b
-      const T xj = x[uz(j)];
-      if (xj == T(0)) continue;
-      for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) x[uz(li_[uz(p)])] -= lx_[uz(p)] * xj;
+  // Supernodes of at most `width` columns: runs j, j + 1, ... with parent(j) = j + 1 and one entry
+  // fewer each, so that column j + 1's rows are column j's without its first (rows are sorted).
+  // Every sphere's 6 unknowns make one.
+  void find_supernodes(std::size_t width) {
+    super_.clear();
+    const index wmax = static_cast<index>(width);
+    for (index j = 0; j < n_;) {
+      index e = j + 1;
+      while (e < n_ && e - j < wmax && parent_[uz(e - 1)] == e && lnz_[uz(e)] == lnz_[uz(e - 1)] - 1) ++e;
+      super_.push_back(j);
+      j = e;
     }
-    for (std::size_t k = 0; k < un; ++k) x[k] = pinned_[k] ? T(0) : x[k] / d_[k];  // D z = y
-    for (index j = n_ - 1; j >= 0; --j) {  // L^T x = z
-      T s = x[uz(j)];
-      for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) s -= lx_[uz(p)] * x[uz(li_[uz(p)])];
-      x[uz(j)] = pinned_[uz(j)] ? T(0) : s;
+    super_.push_back(n_);
+  }
+
+  // The solve of R right-hand sides, supernode by supernode. Each x_i receives the same
+  // operations in the same order as in a column-by-column sweep (columns in order; in the forward
+  // sweep a column whose values are all zero is skipped, x_i -= l * 0 never applied), so the
+  // result is bit for bit that of the column sweep: a supernode only lets its columns share the
+  // row indices and, in the forward sweep, the load and store of each x_i.
+  template <std::size_t R>
+  void solve_rhs(std::array<T*, R> x) const {
+    const std::size_t un = static_cast<std::size_t>(n_);
+    if (super_.empty()) return;  // no analyze() yet: n = 0
+    for (std::size_t k = 0; k < un; ++k)
+      if (pinned_[k])
+        for (std::size_t r = 0; r < R; ++r) x[r][k] = T(0);
+    const std::size_t ns = super_.size() - 1;
+    for (std::size_t s = 0; s < ns; ++s) {  // L y = b
+      const index j0 = super_[s], w = super_[s + 1] - j0;
+      std::array<index, max_super> base{};
+      std::array<std::array<T, R>, max_super> v{};
+      std::size_t live = 0;
+      for (index c = 0; c < w; ++c) {  // the supernode's own triangle
+        const std::size_t j = uz(j0 + c);
+        bool any = false;
+        for (std::size_t r = 0; r < R; ++r) {
+          v[live][r] = x[r][j];
+          any = any || v[live][r] != T(0);
+        }
+        if (!any) continue;
+        const index p0 = lp_[j];
+        for (index c2 = c + 1; c2 < w; ++c2) {
+          const T l = lx_[uz(p0 + c2 - c - 1)];
+          for (std::size_t r = 0; r < R; ++r) x[r][uz(j0 + c2)] -= l * v[live][r];
+        }
+        base[live++] = p0 + (w - 1 - c);  // where column j's rows below the supernode start
+      }
+      if (live == 0) continue;
+      const index t = lnz_[uz(j0)] - (w - 1);
+      const index* rows = li_.data() + lp_[uz(j0)] + (w - 1);
+      for (index q = 0; q < t; ++q) {  // the rows below it: every live column's update of x_i in turn
+        const std::size_t i = uz(rows[q]);
+        std::array<T, R> a;
+        for (std::size_t r = 0; r < R; ++r) a[r] = x[r][i];
+        for (std::size_t c = 0; c < live; ++c) {
+          const T l = lx_[uz(base[c] + q)];
+          for (std::size_t r = 0; r < R; ++r) a[r] -= l * v[c][r];
+        }
+        for (std::size_t r = 0; r < R; ++r) x[r][i] = a[r];
+      }
+    }
+    for (std::size_t k = 0; k < un; ++k)  // D z = y
+      for (std::size_t r = 0; r < R; ++r) x[r][k] = pinned_[k] ? T(0) : x[r][k] / d_[k];
+    for (std::size_t s = ns; s-- > 0;) {  // L^T x = z
+      const index j0 = super_[s], w = super_[s + 1] - j0;
+      switch (w) {
+        case 1: backward_block<R, 1>(x, j0); break;
+        case 2: backward_block<R, 2>(x, j0); break;
+        case 3: backward_block<R, 3>(x, j0); break;
+        case 4: backward_block<R, 4>(x, j0); break;
+        case 5: backward_block<R, 5>(x, j0); break;
+        case 6: backward_block<R, 6>(x, j0); break;
+        case 7: backward_block<R, 7>(x, j0); break;
+        default: backward_block<R, 8>(x, j0); break;
+      }
     }
   }
 
-  void solve2(T* x, T* y) const {
-    const std::size_t un = static_cast<std::size_t>(n_);
-    for (std::size_t k = 0; k < un; ++k)
-      if (pinned_[k]) x[k] = y[k] = T(0);
-    for (index j = 0; j < n_; ++j) {
-      const T xj = x[uz(j)], yj = y[uz(j)];
-      if (xj == T(0) && yj == T(0)) continue;
-      for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) {
-        const std::size_t i = uz(li_[uz(p)]);
-        const T l = lx_[uz(p)];
-        x[i] -= l * xj;
-        y[i] -= l * yj;
+  // L^T x = z on the W columns of the supernode starting at j0: first every column's dot product
+  // with the rows below the supernode (W x R independent sums, so the sweep runs at the adder's
+  // throughput, not at its latency), then the supernode's own triangle, last column first.
+  template <std::size_t R, std::size_t W>
+  void backward_block(const std::array<T*, R>& x, index j0) const {
+    const index w = static_cast<index>(W);
+    const index t = lnz_[uz(j0)] - (w - 1);
+    const index* rows = li_.data() + lp_[uz(j0)] + (w - 1);
+    std::array<const T*, W> l;
+    std::array<std::array<T, R>, W> a;
+    for (std::size_t c = 0; c < W; ++c) {
+      l[c] = lx_.data() + lp_[uz(j0) + c] + (W - 1 - c);
+      for (std::size_t r = 0; r < R; ++r) a[c][r] = x[r][uz(j0) + c];
+    }
+    for (index q = 0; q < t; ++q) {
+      const std::size_t i = uz(rows[q]);
+      std::array<T, R> xi;
+      for (std::size_t r = 0; r < R; ++r) xi[r] = x[r][i];
+      for (std::size_t c = 0; c < W; ++c) {
+        const T lq = l[c][q];
+        for (std::size_t r = 0; r < R; ++r) a[c][r] -= lq * xi[r];
       }
     }
-    for (std::size_t k = 0; k < un; ++k) {
-      x[k] = pinned_[k] ? T(0) : x[k] / d_[k];
-      y[k] = pinned_[k] ? T(0) : y[k] / d_[k];
-    }
-    for (index j = n_ - 1; j >= 0; --j) {
-      T s = x[uz(j)], t = y[uz(j)];
-      for (index p = lp_[uz(j)]; p < lp_[uz(j)] + lnz_[uz(j)]; ++p) {
-        const std::size_t i = uz(li_[uz(p)]);
-        const T l = lx_[uz(p)];
-        s -= l * x[i];
-        t -= l * y[i];
-      }
-      x[uz(j)] = pinned_[uz(j)] ? T(0) : s;
-      y[uz(j)] = pinned_[uz(j)] ? T(0) : t;
+    for (std::size_t c = W; c-- > 0;) {
+      const std::size_t j = uz(j0) + c;
+      const T* lj = lx_.data() + lp_[j];
+      for (std::size_t q = 0; q + c + 1 < W; ++q)
+        for (std::size_t r = 0; r < R; ++r) a[c][r] -= lj[q] * x[r][j + 1 + q];
+      for (std::size_t r = 0; r < R; ++r) x[r][j] = pinned_[j] ? T(0) : a[c][r];
     }
   }
 
@@ -586,6 +664,7 @@ class sparse_ldlt {
   index n_ = 0;
   std::vector<index> ap_, ai_;          // pattern of A (upper, by columns)
   std::vector<index> parent_, lnz_, lp_, li_, flag_, pattern_, diag_pos_;
+  std::vector<index> super_;            // first column of each supernode, then n
   std::vector<T> lx_, d_, y_;
   std::vector<std::uint8_t> pinned_;
   std::size_t pinned_count_ = 0;
