@@ -156,8 +156,9 @@ class sparse_ldlt {
   /// The widest supernode the solves use.
   static constexpr std::size_t max_super = 8;
   /// Splits the supernodes to at most `width` columns (1..max_super; analyze() uses max_super).
-  /// The solves give the same bits at every width; width 1 is the plain column-by-column sweep,
-  /// kept for tests and benchmarks.
+  /// Width 1 is the plain column-by-column sweep, kept for tests and benchmarks. The width changes
+  /// the order in which the backward sweep sums (solve_rhs), so solves at different widths agree
+  /// to rounding, not bit for bit.
   void limit_supernodes(std::size_t width) {
     if (width < 1 || width > max_super)
       throw invalid_argument(detail::cat("sparse_ldlt: supernode width ", width, " outside 1..", max_super));
@@ -491,11 +492,12 @@ class sparse_ldlt {
     super_.push_back(n_);
   }
 
-  // The solve of R right-hand sides, supernode by supernode. Each x_i receives the same
-  // operations in the same order as in a column-by-column sweep (columns in order; in the forward
-  // sweep a column whose values are all zero is skipped, x_i -= l * 0 never applied), so the
-  // result is bit for bit that of the column sweep: a supernode only lets its columns share the
-  // row indices and, in the forward sweep, the load and store of each x_i.
+  // The solve of R right-hand sides, supernode by supernode. In the forward sweep each x_i
+  // receives the operations of a column-by-column sweep in the same order (columns in order; a
+  // column whose values are all zero is skipped, x_i -= l * 0 never applied), so that sweep's
+  // result is bit for bit the column sweep's: the supernode only lets its columns share the row
+  // indices and the load and store of each x_i. The backward sweep sums in another order
+  // (backward_block), so the solution agrees with the column sweep's to rounding.
   template <std::size_t R>
   void solve_rhs(std::array<T*, R> x) const {
     const std::size_t un = static_cast<std::size_t>(n_);
