@@ -139,9 +139,10 @@ void bm_factorize_eigen(benchmark::State& state) {
   state.counters["L_nonzeros"] = static_cast<double>(ldlt.matrixL().nestedExpression().nonZeros());
 }
 
-// The state and its rate: two right-hand sides, reset before each solve (solving in place again
-// and again would shrink them into subnormal numbers, which are slow). `width` 1: the column-by-
-// column sweep (sparse_ldlt::limit_supernodes), for the ratio against the supernodal one.
+// The state and its rate: two right-hand sides, reset before each solve, so that every iteration
+// solves the same system (solved in place again and again, they would be multiplied by K^-1 each
+// time). `width` 1: the column-by-column sweep (sparse_ldlt::limit_supernodes), for the ratio
+// against the supernodal one.
 void bm_solve(benchmark::State& state, std::size_t width) {
   const auto& t = intact<double>();
   sparse_ldlt<double> f = t.initial_factor();

@@ -479,7 +479,8 @@ class sparse_ldlt {
 
   // Supernodes of at most `width` columns: runs j, j + 1, ... with parent(j) = j + 1 and one entry
   // fewer each, so that column j + 1's rows are column j's without its first (rows are sorted).
-  // Every sphere's 6 unknowns make one.
+  // A sphere's 6 unknowns, eliminated one after another, share their rows: on the paper's particle
+  // 2928 unknowns make 452 supernodes.
   void find_supernodes(std::size_t width) {
     super_.clear();
     const index wmax = static_cast<index>(width);

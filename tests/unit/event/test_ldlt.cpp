@@ -333,7 +333,7 @@ TEMPLATE_TEST_CASE("supernodal solves agree with the column-by-column sweep", "[
       }
     };
     compare(f, g, b);
-    // In float, six rank-6 downdates leave a factor whose solves (column sweep and supernodal
+    // In float, the rank-6 downdates below leave a factor whose solves (column sweep and supernodal
     // alike) have residuals of 8e-2: the downdates' rounding, not the solves'. So the rest runs in
     // double only.
     if constexpr (!std::is_same_v<T, double>) continue;
