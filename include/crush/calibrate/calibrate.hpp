@@ -215,8 +215,8 @@ struct calibration_result {
   std::vector<std::pair<T, T>> crossings;  ///< r brackets in which m(r) crosses the target (first pass)
   // The scaling check: sigma_0 proportional to Av at fixed r?
   bool scaling_holds = false;       ///< the first rescaled Av gave sigma_0* within the tolerance
-  T scale_exponent = std::numeric_limits<T>::quiet_NaN();  ///< d ln sigma_0 / d ln Av measured (1: proportional)
-  T first_scale_error = std::numeric_limits<T>::quiet_NaN();  ///< sigma_0(Av_1)/sigma_0* - 1 at the first rescaled Av
+  T scale_exponent = std::numeric_limits<T>::quiet_NaN();  ///< d ln sigma_0 / d ln Av measured in pass 1 (1: proportional)
+  T first_scale_error = std::numeric_limits<T>::quiet_NaN();  ///< sigma_0(Av_1)/sigma_0* - 1 at pass 1's first rescaled Av
   std::size_t scale_iterations = 0; ///< evaluations of the Av iteration (last pass)
   std::size_t passes = 0;           ///< passes made (at most calibration_options::max_passes)
   // The verification campaign on fresh seeds.
@@ -249,7 +249,11 @@ inline double log_ratio(double a, double b) { return std::log(a / b); }
 ///     evaluation at Av_1 (same seeds); if sigma_0_hat(Av_1) misses sigma_0* by more than the
 ///     tolerance, secant steps on ln sigma_0(ln Av) until it does.
 ///  3. If m_hat at the final Av (same seeds) misses m* by more than the tolerance, the search of r
-///     is repeated at that Av (at most max_passes passes).
+///     is repeated at that Av (at most max_passes passes), from the point just evaluated: steps
+///     of ln r towards the target (0.25, doubled) until m crosses it, the full scan only if a
+///     bound of the range comes first. Also after a search that ended at a jump of m(r), if m
+///     moved with Av by more than the tolerance (else the new search would meet the same jump).
+///     Converged: both targets met by one evaluation on the search seeds.
 ///  4. Verification: one campaign at (Av, SD) with a fresh master seed; its m, sigma_0 and bounds.
 /// A target outside the m range of the searched r is reported as unreachable (status, message,
 /// achievable range), never clamped.
@@ -337,22 +341,53 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
   bool searched_ok = false;
   bool budget_out = false;
   std::string search_note;
+  std::optional<calibration_evaluation<T>> last_scale;  // the last Av evaluation of the previous pass
   for (std::size_t pass = 1; pass <= opt.max_passes; ++pass) {
     res.passes = pass;
     // ---- 1. the scan ----
-    std::vector<std::pair<double, calibration_evaluation<T>>> pts;  // (ln r, evaluation)
+    std::vector<std::pair<double, calibration_evaluation<T>>> pts;  // (ln r, evaluation), ascending r
     const double la = std::log(opt.ratio_min), lb = std::log(opt.ratio_max);
-    for (std::size_t i = 0; i < opt.scan_points; ++i) {
-      const double lr = i + 1 == opt.scan_points ? lb : la + (lb - la) * double(i) / double(opt.scan_points - 1);
-      const T r = i + 1 == opt.scan_points ? static_cast<T>(opt.ratio_max)
-                : i == 0                   ? static_cast<T>(opt.ratio_min)
-                                           : static_cast<T>(std::exp(lr));
-      pts.emplace_back(std::log(static_cast<double>(r)), evaluate(mean, mean * r, opt.seed, opt.tests,
-                                                                  calibration_phase::scan, pass));
-      ++counted;
+    auto has_crossing = [&] {
+      for (std::size_t i = 0; i + 1 < pts.size(); ++i)
+        if ((m_error(pts[i].second) >= 0) != (m_error(pts[i + 1].second) >= 0)) return true;
+      return false;
+    };
+    if (last_scale) {
+      // A later pass: the Av iteration's last evaluation is already a point of m(r) at this Av.
+      // Step from it towards the target (m falls as r grows), doubling the step until m crosses
+      // the target; the full scan only if that meets a bound of the range first.
+      const double x0 = std::log(static_cast<double>(last_scale->ratio));
+      pts.emplace_back(x0, *last_scale);
+      const double dir = m_error(*last_scale) > 0 ? 1 : -1;
+      for (double w = 0.25; !has_crossing(); w *= 2) {
+        const double lr = std::clamp(x0 + dir * w, la, lb);
+        const T r = lr == lb ? static_cast<T>(opt.ratio_max) : lr == la ? static_cast<T>(opt.ratio_min)
+                                                                     : static_cast<T>(std::exp(lr));
+        const double key = std::log(static_cast<double>(r));
+        if (std::any_of(pts.begin(), pts.end(), [&](const auto& p) { return p.first == key; })) break;
+        pts.emplace_back(key, evaluate(mean, mean * r, opt.seed, opt.tests, calibration_phase::scan, pass));
+        ++counted;
+        std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        if (lr == la || lr == lb) break;
+      }
+    }
+    if (!has_crossing()) {
+      // The scan of the range (in a later pass, beside the points already evaluated at this Av).
+      for (std::size_t i = 0; i < opt.scan_points; ++i) {
+        const double lr = i + 1 == opt.scan_points ? lb : la + (lb - la) * double(i) / double(opt.scan_points - 1);
+        const T r = i + 1 == opt.scan_points ? static_cast<T>(opt.ratio_max)
+                  : i == 0                   ? static_cast<T>(opt.ratio_min)
+                                             : static_cast<T>(std::exp(lr));
+        const double key = std::log(static_cast<double>(r));
+        if (std::any_of(pts.begin(), pts.end(), [&](const auto& p) { return p.first == key; })) continue;
+        pts.emplace_back(key, evaluate(mean, mean * r, opt.seed, opt.tests, calibration_phase::scan, pass));
+        ++counted;
+      }
+      std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     }
     auto achievable = [&] {
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      if (last_scale) lo = hi = static_cast<double>(last_scale->fit.m);  // a point of this pass's curve
       for (const auto& e : res.evaluations)
         if (e.phase == calibration_phase::scan || e.phase == calibration_phase::search)
           if (e.pass == pass) {
@@ -375,6 +410,17 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
         res.crossings.emplace_back(static_cast<T>(std::exp(a)), static_cast<T>(std::exp(b)));
     }
     achievable();
+    if (brackets.empty() && last_scale) {
+      // m moved with Av out of reach: at this Av no r in the range gives m*. The previous pass's
+      // final point (the closest to both targets that was found) stays the result.
+      res.status = calibration_status::not_converged;
+      res.message = detail::cat(res.message, "; in pass ", pass, " at Av ", static_cast<double>(mean),
+                                " Pa SD/Av in [", opt.ratio_min, ", ", opt.ratio_max, "] gives m in [",
+                                static_cast<double>(res.achievable_m_low), ", ",
+                                static_cast<double>(res.achievable_m_high),
+                                "], not the target: the previous pass's point is kept");
+      break;
+    }
     if (brackets.empty()) {
       res.status = calibration_status::unreachable;
       res.message = detail::cat("target m = ", m_star, " is unreachable: SD/Av in [", opt.ratio_min, ", ",
@@ -463,11 +509,15 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
       const auto& p2 = av_pts.back();
       if (p2.first != p1.first) slope = (p2.second - p1.second) / (p2.first - p1.first);
       const double err = static_cast<double>(at.fit.sigma0) / s_star - 1;
-      if (k == 0) {
-        res.first_scale_error = static_cast<T>(err);
-        if (pass == 1) res.scaling_holds = std::abs(err) <= tol_s;
+      // The scaling check is pass 1's, where Av moves the most (a later pass's steps are short,
+      // and their slope is mostly the sampling noise of two nearby evaluations).
+      if (pass == 1) {
+        if (k == 0) {
+          res.first_scale_error = static_cast<T>(err);
+          res.scaling_holds = std::abs(err) <= tol_s;
+        }
+        res.scale_exponent = static_cast<T>(slope);
       }
-      res.scale_exponent = static_cast<T>(slope);
       if (std::abs(err) <= tol_s) {
         scale_ok = true;
         break;
@@ -518,20 +568,29 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
                                 static_cast<double>(at.fit.sigma0), " Pa at Av ", static_cast<double>(at.mean), " Pa)");
       break;
     }
-    if (!searched_ok) {
-      res.status = calibration_status::not_converged;
-      res.message = search_note;
-      break;
-    }
     if (m_holds) {
+      // Both targets met at one (Av, SD) on the search seeds, whether or not the search of r at
+      // the previous Av had ended at a jump.
       res.status = calibration_status::converged;
       res.message = detail::cat("converged in ", pass, pass == 1 ? " pass" : " passes");
       break;
     }
     res.status = calibration_status::not_converged;
-    res.message = detail::cat("m at the final Av is ", static_cast<double>(at.fit.m), ", not within ", tol_m,
-                              " of the target, after ", pass, " passes");
+    // How far m moved between the search's Av and the final one (same r, same seeds).
+    const double drift = std::abs(detail::log_ratio(static_cast<double>(at.fit.m), static_cast<double>(chosen.fit.m)));
+    if (!searched_ok) {
+      res.message = search_note;
+      // If m did not move with Av, a search at the new Av meets the same jump: stop here.
+      // If it did (the law is not homogeneous in Av), the curve at the new Av is another one.
+      if (drift <= tol_m) break;
+      res.message += detail::cat("; at the final Av m is ", static_cast<double>(at.fit.m), " (", static_cast<double>(chosen.fit.m),
+                                 " at the searched Av), after ", pass, pass == 1 ? " pass" : " passes");
+    } else {
+      res.message = detail::cat("m at the final Av is ", static_cast<double>(at.fit.m), ", not within ", tol_m,
+                                " of the target, after ", pass, pass == 1 ? " pass" : " passes");
+    }
     if (counted >= opt.max_evaluations) break;
+    last_scale = at;
   }
 
   // ---- 4. verification on fresh seeds ----

@@ -269,3 +269,63 @@ TEST_CASE("calibrate: a curve that jumps over the target is not converged, the c
   CHECK(searched <= 12);
   REQUIRE(r.verification);  // the best point is still verified and reported
 }
+
+TEST_CASE("calibrate: a jump at the first Av does not end the search when m moves with Av", "[calibrate]") {
+  // m = (5 below r = 1, 2.9 r^-0.8 from r = 1 on) x (Av / 200 kPa)^0.3, sigma_0 = 5.8 Av eta^(1/m).
+  // At the first Av (200 kPa) m jumps from 5 to 2.9 over m* = 3.2: the search ends at the jump
+  // (r = 1, m 2.9). The Av step then takes Av to about 500 kPa, where m at that r is
+  // 2.9 x 2.5^0.3 = 3.82: m moved with Av, so the curve at the new Av is searched again; there
+  // m* = 3.2 is met smoothly at r = (3.82 / 3.2)^(1/0.8) = 1.25. (What the DEM model did on the
+  // paper's particle, docs/calibration.md: m rose with Av by far more than the jump.)
+  auto law = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
+    const double r = sd / mean;
+    const double m = (r < 1 ? 5.0 : 2.9 * std::pow(r, -0.8)) * std::pow(mean / 200e3, 0.3);
+    random_engine e = make_stream(seed, 0);
+    std::vector<double> x(n);
+    for (auto& v : x) v = 5.8 * mean * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m);
+    return x;
+  };
+  calibration_options o;
+  o.initial_mean = 200e3;
+  const auto r = calibrate(calibration_target<double>{3.2, 2.9e6}, o, law);
+  INFO(r.message);
+  REQUIRE(r.status == calibration_status::converged);
+  CHECK(r.passes >= 2);
+  // Converged means one evaluation on the search seeds meets both tolerances.
+  CHECK(std::abs(std::log(double(r.search_m) / 3.2)) <= r.tolerance.m);
+  CHECK(std::abs(double(r.search_sigma0) / 2.9e6 - 1) <= r.tolerance.sigma0);
+  CHECK(r.ratio > 1.0);  // on the smooth branch, not at the jump
+  // The second pass starts from the Av iteration's last point: no full scan again.
+  std::size_t scans = 0;
+  for (const auto& e : r.evaluations) scans += e.phase == calibration_phase::scan;
+  CHECK(scans < 2 * o.scan_points);
+}
+
+TEST_CASE("calibrate: a target that m's drift with Av puts out of reach keeps the previous pass's point", "[calibrate]") {
+  // m = (2 + 2/r) (Av / 200 kPa)^0.3, sigma_0 = 5.8 Av eta^(1/m). At Av = 200 kPa m* = 3.2 is met
+  // at r = 2/1.2 = 1.67; the Av step takes Av to about 500 kPa, where m >= (2 + 2/3) 2.5^0.3 = 3.51
+  // over r in [0.1, 3]: no r reaches m* there. Not "unreachable" (pass 1 reached it), but not
+  // converged: pass 1's final point is the result, and it is verified.
+  auto law = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
+    const double r = sd / mean;
+    const double m = (2 + 2 / r) * std::pow(mean / 200e3, 0.3);
+    random_engine e = make_stream(seed, 0);
+    std::vector<double> x(n);
+    for (auto& v : x) v = 5.8 * mean * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m);
+    return x;
+  };
+  calibration_options o;
+  o.initial_mean = 200e3;
+  const auto r = calibrate(calibration_target<double>{3.2, 2.9e6}, o, law);
+  INFO(r.message);
+  CHECK(r.status == calibration_status::not_converged);
+  CHECK_THAT(r.message, Catch::Contains("the previous pass's point is kept"));
+  CHECK(r.passes == 2);
+  // Pass 1's point: r where 2 + 2/r = 3.2 kappa (kappa within 4 sd of 1, plus the m tolerance).
+  const double tol = 4 * se_m300 + r.tolerance.m;
+  CHECK(double(r.ratio) >= 2 / (3.2 * std::exp(tol) - 2));
+  CHECK(double(r.ratio) <= 2 / (3.2 * std::exp(-tol) - 2));
+  CHECK(std::abs(double(r.search_sigma0) / 2.9e6 - 1) <= r.tolerance.sigma0);
+  REQUIRE(r.verification);
+  CHECK(r.verification->mean == r.mean);
+}
