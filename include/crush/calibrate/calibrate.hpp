@@ -352,6 +352,18 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
         if ((m_error(pts[i].second) >= 0) != (m_error(pts[i + 1].second) >= 0)) return true;
       return false;
     };
+    // Evaluates r = e^lr (the range's ends exactly as given) unless it is a point already.
+    auto add_point = [&](double lr) {
+      const T r = lr >= lb ? static_cast<T>(opt.ratio_max)
+                : lr <= la ? static_cast<T>(opt.ratio_min)
+                           : static_cast<T>(std::exp(lr));
+      const double key = std::log(static_cast<double>(r));
+      if (std::any_of(pts.begin(), pts.end(), [&](const auto& p) { return p.first == key; })) return false;
+      pts.emplace_back(key, evaluate(mean, mean * r, opt.seed, opt.tests, calibration_phase::scan, pass));
+      ++counted;
+      std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      return true;
+    };
     if (last_scale) {
       // A later pass: the Av iteration's last evaluation is already a point of m(r) at this Av.
       // Step from it towards the target (m falls as r grows), doubling the step until m crosses
@@ -361,30 +373,12 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
       const double dir = m_error(*last_scale) > 0 ? 1 : -1;
       for (double w = 0.25; !has_crossing(); w *= 2) {
         const double lr = std::clamp(x0 + dir * w, la, lb);
-        const T r = lr == lb ? static_cast<T>(opt.ratio_max) : lr == la ? static_cast<T>(opt.ratio_min)
-                                                                     : static_cast<T>(std::exp(lr));
-        const double key = std::log(static_cast<double>(r));
-        if (std::any_of(pts.begin(), pts.end(), [&](const auto& p) { return p.first == key; })) break;
-        pts.emplace_back(key, evaluate(mean, mean * r, opt.seed, opt.tests, calibration_phase::scan, pass));
-        ++counted;
-        std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-        if (lr == la || lr == lb) break;
+        if (!add_point(lr) || lr == la || lr == lb) break;
       }
     }
-    if (!has_crossing()) {
-      // The scan of the range (in a later pass, beside the points already evaluated at this Av).
-      for (std::size_t i = 0; i < opt.scan_points; ++i) {
-        const double lr = i + 1 == opt.scan_points ? lb : la + (lb - la) * double(i) / double(opt.scan_points - 1);
-        const T r = i + 1 == opt.scan_points ? static_cast<T>(opt.ratio_max)
-                  : i == 0                   ? static_cast<T>(opt.ratio_min)
-                                             : static_cast<T>(std::exp(lr));
-        const double key = std::log(static_cast<double>(r));
-        if (std::any_of(pts.begin(), pts.end(), [&](const auto& p) { return p.first == key; })) continue;
-        pts.emplace_back(key, evaluate(mean, mean * r, opt.seed, opt.tests, calibration_phase::scan, pass));
-        ++counted;
-      }
-      std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    }
+    if (!has_crossing())  // the scan of the range (in a later pass, beside the points it has)
+      for (std::size_t i = 0; i < opt.scan_points; ++i)
+        add_point(i + 1 == opt.scan_points ? lb : la + (lb - la) * double(i) / double(opt.scan_points - 1));
     auto achievable = [&] {
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       if (last_scale) lo = hi = static_cast<double>(last_scale->fit.m);  // a point of this pass's curve

@@ -59,6 +59,14 @@ struct synthetic_law {
 const double se_m300 = std::sqrt(6.0) / 3.14159265358979323846 / std::sqrt(300.0);  // 0.0450
 const double se_eta300 = std::sqrt(1.109 / 300.0);                                  // 0.0608
 
+// n strengths of the Weibull law (scale, m) with the uniforms of `seed` (common random numbers).
+std::vector<double> weibull_strengths(double scale, double m, std::uint64_t seed, std::size_t n) {
+  random_engine e = make_stream(seed, 0);
+  std::vector<double> x(n);
+  for (auto& v : x) v = scale * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m);
+  return x;
+}
+
 }  // namespace
 
 TEMPLATE_TEST_CASE("calibrate recovers (Av, SD) of a synthetic law", "[calibrate]", float, double) {
@@ -167,11 +175,7 @@ TEST_CASE("calibrate: m drifting with Av is searched again at the new Av", "[cal
 TEST_CASE("calibrate: a non-monotone curve is said so, and a crossing is found", "[calibrate]") {
   // m(r) = 4 + 2 sin(3 ln r): crosses m* = 4.5 several times over [0.1, 3].
   auto wavy = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
-    const double r = sd / mean, m = 4 + 2 * std::sin(3 * std::log(r));
-    random_engine e = make_stream(seed, 0);
-    std::vector<double> x(n);
-    for (auto& v : x) v = 5.8 * mean * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m);
-    return x;
+    return weibull_strengths(5.8 * mean, 4 + 2 * std::sin(3 * std::log(sd / mean)), seed, n);
   };
   calibration_options o;
   o.scan_points = 9;
@@ -231,9 +235,8 @@ TEST_CASE("calibrate: sigma_0 that stops growing with Av is reported unreachable
   // DEM tests that reach the displacement cap before they break. Target 2.9 MPa: out of reach.
   auto capped = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
     const double r = sd / mean, m = 3.2 * std::pow(r, -0.8), s = std::min(5.8 * mean, 1.5e6);
-    random_engine e = make_stream(seed, 0);
     forward_sample<double> out;
-    for (std::size_t i = 0; i < n; ++i) out.strengths.push_back(s * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m));
+    out.strengths = weibull_strengths(s, m, seed, n);
     out.capped = 5.8 * mean > 1.5e6 ? n : 0;
     return out;
   };
@@ -252,11 +255,7 @@ TEST_CASE("calibrate: sigma_0 that stops growing with Av is reported unreachable
 TEST_CASE("calibrate: a curve that jumps over the target is not converged, the closer side kept", "[calibrate]") {
   // m = 5 below r = 1, 2 from r = 1 on (x kappa): no r gives m* = 3.
   auto step = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
-    const double m = sd / mean < 1 ? 5.0 : 2.0;
-    random_engine e = make_stream(seed, 0);
-    std::vector<double> x(n);
-    for (auto& v : x) v = 5.8 * mean * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m);
-    return x;
+    return weibull_strengths(5.8 * mean, sd / mean < 1 ? 5.0 : 2.0, seed, n);
   };
   calibration_options o;
   const auto r = calibrate(calibration_target<double>{3.0, 2.9e6}, o, step);
@@ -279,11 +278,7 @@ TEST_CASE("calibrate: a jump at the first Av does not end the search when m move
   // paper's particle, docs/calibration.md: m rose with Av by far more than the jump.)
   auto law = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
     const double r = sd / mean;
-    const double m = (r < 1 ? 5.0 : 2.9 * std::pow(r, -0.8)) * std::pow(mean / 200e3, 0.3);
-    random_engine e = make_stream(seed, 0);
-    std::vector<double> x(n);
-    for (auto& v : x) v = 5.8 * mean * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m);
-    return x;
+    return weibull_strengths(5.8 * mean, (r < 1 ? 5.0 : 2.9 * std::pow(r, -0.8)) * std::pow(mean / 200e3, 0.3), seed, n);
   };
   calibration_options o;
   o.initial_mean = 200e3;
@@ -308,11 +303,7 @@ TEST_CASE("calibrate: a target that m's drift with Av puts out of reach keeps th
   // converged: pass 1's final point is the result, and it is verified.
   auto law = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
     const double r = sd / mean;
-    const double m = (2 + 2 / r) * std::pow(mean / 200e3, 0.3);
-    random_engine e = make_stream(seed, 0);
-    std::vector<double> x(n);
-    for (auto& v : x) v = 5.8 * mean * std::pow(-std::log1p(-uniform01<double>(e)), 1 / m);
-    return x;
+    return weibull_strengths(5.8 * mean, (2 + 2 / r) * std::pow(mean / 200e3, 0.3), seed, n);
   };
   calibration_options o;
   o.initial_mean = 200e3;
