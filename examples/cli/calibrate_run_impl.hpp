@@ -314,16 +314,14 @@ int run_calibrate_command(const calibrate_command& c) {
     std::ostream& os = std::cout;
     os << "\n" << name(r.status) << ": " << r.message << "\n";
     if (r.status != calibration_status::unreachable) {
-      std::size_t first_pass_scale = 0;  // the scaling check is pass 1's
-      for (const auto& e : r.evaluations) first_pass_scale += e.phase == calibration_phase::scale && e.pass == 1;
       os << "  Av = " << fmt(static_cast<double>(r.mean)) << " Pa, SD = " << fmt(static_cast<double>(r.sd))
          << " Pa (SD/Av = " << fmt(static_cast<double>(r.ratio)) << ")\n"
          << "  search seeds: m " << fmt(static_cast<double>(r.search_m)) << ", sigma_0 "
          << fmt(static_cast<double>(r.search_sigma0)) << " Pa\n"
          << "  scaling sigma_0 ~ Av: " << (r.scaling_holds ? "holds" : "does not hold") << " (first rescaled Av off by "
          << fmt(100 * static_cast<double>(r.first_scale_error), "%.3g") << " %, measured exponent "
-         << fmt(static_cast<double>(r.scale_exponent), "%.4g") << ", " << first_pass_scale << " evaluation"
-         << (first_pass_scale == 1 ? "" : "s") << " in pass 1)\n";
+         << fmt(static_cast<double>(r.scale_exponent), "%.4g") << ", " << r.scale_iterations << " evaluation"
+         << (r.scale_iterations == 1 ? "" : "s") << " in pass 1)\n";
       if (!r.monotone) os << "  note: m(SD/Av) is not monotone over the scan; " << r.crossings.size() << " crossings\n";
       if (r.verification) {
         const auto& v = *r.verification;

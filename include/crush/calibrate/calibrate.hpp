@@ -182,8 +182,8 @@ struct calibration_evaluation {
 /// How a calibration ended.
 enum class calibration_status {
   converged,      ///< r and Av found within the tolerances
-  not_converged,  ///< the evaluation budget ran out or the curve jumps over the target: best point kept
-  unreachable,    ///< no r in the searched range gives the target m (or no Av the target sigma_0)
+  not_converged,  ///< the budget ran out, the curve jumps over the target, or m moved with Av out of reach: best point kept
+  unreachable,    ///< no r in the range gives the target m at the first Av (or no Av the target sigma_0)
 };
 /// "converged", "not_converged" or "unreachable".
 inline constexpr std::string_view name(calibration_status s) noexcept {
@@ -217,7 +217,7 @@ struct calibration_result {
   bool scaling_holds = false;       ///< the first rescaled Av gave sigma_0* within the tolerance
   T scale_exponent = std::numeric_limits<T>::quiet_NaN();  ///< d ln sigma_0 / d ln Av measured in pass 1 (1: proportional)
   T first_scale_error = std::numeric_limits<T>::quiet_NaN();  ///< sigma_0(Av_1)/sigma_0* - 1 at pass 1's first rescaled Av
-  std::size_t scale_iterations = 0; ///< evaluations of the Av iteration (last pass)
+  std::size_t scale_iterations = 0; ///< evaluations of the Av iteration in pass 1 (the scaling check)
   std::size_t passes = 0;           ///< passes made (at most calibration_options::max_passes)
   // The verification campaign on fresh seeds.
   /// The verification on fresh seeds; empty without calibration_options::verify or without an Av.
@@ -253,10 +253,12 @@ inline double log_ratio(double a, double b) { return std::log(a / b); }
 ///     of ln r towards the target (0.25, doubled) until m crosses it, the full scan only if a
 ///     bound of the range comes first. Also after a search that ended at a jump of m(r), if m
 ///     moved with Av by more than the tolerance (else the new search would meet the same jump).
-///     Converged: both targets met by one evaluation on the search seeds.
+///     Converged: both targets met by one evaluation on the search seeds. A later pass that finds
+///     no r across the target (or runs out of budget, or sees sigma_0 stop responding to Av)
+///     ends not converged, keeping the evaluation closest to both targets.
 ///  4. Verification: one campaign at (Av, SD) with a fresh master seed; its m, sigma_0 and bounds.
-/// A target outside the m range of the searched r is reported as unreachable (status, message,
-/// achievable range), never clamped.
+/// A target outside the m range of the searched r at the first Av is reported as unreachable
+/// (status, message, achievable range), never clamped.
 template <std::floating_point T, class Model, class Observer>
   requires ForwardModel<Model, T>
 calibration_result<T> calibrate(const calibration_target<T>& target, const calibration_options& opt, Model&& model,
@@ -342,6 +344,26 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
   bool budget_out = false;
   std::string search_note;
   std::optional<calibration_evaluation<T>> last_scale;  // the last Av evaluation of the previous pass
+  // A later pass that cannot go on: the evaluation on the search seeds closest to both targets
+  // (the larger of its two misses, each in units of its tolerance) becomes the result.
+  auto keep_best = [&] {
+    auto miss = [&](const calibration_evaluation<T>& e) {
+      return std::max(std::abs(m_error(e)) / tol_m, std::abs(static_cast<double>(e.fit.sigma0) / s_star - 1) / tol_s);
+    };
+    const calibration_evaluation<T>* best = nullptr;
+    for (const auto& e : res.evaluations)
+      if (e.phase != calibration_phase::verify && (!best || miss(e) < miss(*best))) best = &e;
+    res.mean = best->mean;
+    res.sd = best->sd;
+    res.ratio = best->ratio;
+    res.search_m = best->fit.m;
+    res.search_sigma0 = best->fit.sigma0;
+    res.status = calibration_status::not_converged;
+    return detail::cat("the evaluation closest to both targets is kept (number ", best->number, ", pass ", best->pass,
+                       ": SD/Av ", static_cast<double>(best->ratio), ", Av ", static_cast<double>(best->mean),
+                       " Pa, m ", static_cast<double>(best->fit.m), ", sigma_0 ", static_cast<double>(best->fit.sigma0),
+                       " Pa)");
+  };
   for (std::size_t pass = 1; pass <= opt.max_passes; ++pass) {
     res.passes = pass;
     // ---- 1. the scan ----
@@ -358,7 +380,13 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
                 : lr <= la ? static_cast<T>(opt.ratio_min)
                            : static_cast<T>(std::exp(lr));
       const double key = std::log(static_cast<double>(r));
-      if (std::any_of(pts.begin(), pts.end(), [&](const auto& p) { return p.first == key; })) return false;
+      // (a ratio recomputed as SD/Av can differ from the range's end in its last bit)
+      if (std::any_of(pts.begin(), pts.end(), [&](const auto& p) { return std::abs(p.first - key) <= 1e-9; }))
+        return false;
+      if (last_scale && counted >= opt.max_evaluations) {  // pass 1's scan is always made (options checked)
+        budget_out = true;
+        return false;
+      }
       pts.emplace_back(key, evaluate(mean, mean * r, opt.seed, opt.tests, calibration_phase::scan, pass));
       ++counted;
       std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -405,14 +433,17 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
     }
     achievable();
     if (brackets.empty() && last_scale) {
-      // m moved with Av out of reach: at this Av no r in the range gives m*. The previous pass's
-      // final point (the closest to both targets that was found) stays the result.
-      res.status = calibration_status::not_converged;
-      res.message = detail::cat(res.message, "; in pass ", pass, " at Av ", static_cast<double>(mean),
-                                " Pa SD/Av in [", opt.ratio_min, ", ", opt.ratio_max, "] gives m in [",
+      // m moved with Av away from the target: none of the points evaluated at this Av lies on
+      // the other side of it (or the budget ran out first). Not "unreachable": an earlier pass
+      // reached it at another Av.
+      res.message = detail::cat(res.message, "; in pass ", pass, " at Av ", static_cast<double>(mean), " Pa the ",
+                                pts.size(), " points of SD/Av in [", std::exp(pts.front().first), ", ",
+                                std::exp(pts.back().first), "] give m in [",
                                 static_cast<double>(res.achievable_m_low), ", ",
-                                static_cast<double>(res.achievable_m_high),
-                                "], not the target: the previous pass's point is kept");
+                                static_cast<double>(res.achievable_m_high), "], none across the target",
+                                budget_out ? detail::cat(" (the evaluation budget of ", opt.max_evaluations, " ran out)")
+                                           : std::string(),
+                                "; ", keep_best());
       break;
     }
     if (brackets.empty()) {
@@ -491,13 +522,12 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
     av_pts.emplace_back(std::log(static_cast<double>(mean)), std::log(static_cast<double>(chosen.fit.sigma0)));
     T av = static_cast<T>(static_cast<double>(mean) * s_star / static_cast<double>(chosen.fit.sigma0));
     calibration_evaluation<T> at = chosen;
-    res.scale_iterations = 0;
     bool scale_ok = false, saturated = false;
     double slope = 1;
     constexpr double min_scale_slope = 0.1, max_scale_step = 10;
     for (std::size_t k = 0; k < opt.max_scale_iterations; ++k) {
       at = evaluate(av, av * ratio, opt.seed, opt.tests, calibration_phase::scale, pass);
-      ++res.scale_iterations;
+      if (pass == 1) ++res.scale_iterations;
       av_pts.emplace_back(std::log(static_cast<double>(av)), std::log(static_cast<double>(at.fit.sigma0)));
       const auto& p1 = av_pts[av_pts.size() - 2];
       const auto& p2 = av_pts.back();
@@ -535,6 +565,13 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
     res.search_m = at.fit.m;
     res.search_sigma0 = at.fit.sigma0;
     const bool m_holds = std::abs(m_error(at)) <= tol_m;
+    if (saturated && pass > 1) {
+      // A later pass's Av steps are short: a flat secant there is as likely the sampling noise of
+      // two nearby evaluations as a sigma_0 that no longer grows; an earlier pass reached sigma_0*.
+      res.message = detail::cat(res.message, "; in pass ", pass, " the secant of ln sigma_0 on ln Av was ", slope,
+                                " (below ", min_scale_slope, "); ", keep_best());
+      break;
+    }
     if (saturated) {
       const auto& first = av_pts.front();
       const auto& last = av_pts.back();

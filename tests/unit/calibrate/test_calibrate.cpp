@@ -296,11 +296,14 @@ TEST_CASE("calibrate: a jump at the first Av does not end the search when m move
   CHECK(scans < 2 * o.scan_points);
 }
 
-TEST_CASE("calibrate: a target that m's drift with Av puts out of reach keeps the previous pass's point", "[calibrate]") {
-  // m = (2 + 2/r) (Av / 200 kPa)^0.3, sigma_0 = 5.8 Av eta^(1/m). At Av = 200 kPa m* = 3.2 is met
-  // at r = 2/1.2 = 1.67; the Av step takes Av to about 500 kPa, where m >= (2 + 2/3) 2.5^0.3 = 3.51
-  // over r in [0.1, 3]: no r reaches m* there. Not "unreachable" (pass 1 reached it), but not
-  // converged: pass 1's final point is the result, and it is verified.
+TEST_CASE("calibrate: a target that m's drift with Av puts out of reach keeps the closest evaluation", "[calibrate]") {
+  // m = (2 + 2/r) (Av / 200 kPa)^0.3 kappa, sigma_0 = 5.8 Av eta^(1/m) (kappa, eta: the fit of the
+  // seed's Exp(1) sample, within 4 sd of 1). At Av = 200 kPa m* = 3.2 is met at r = 2/1.2 = 1.67;
+  // the Av step takes Av to about 500 kPa, where m >= (2 + 2/3) 2.5^0.3 kappa = 3.51 kappa over
+  // r in [0.1, 3]: above 3.2 for kappa > 0.91 (4 sd of kappa at 300 tests: 0.18, so kappa > 0.82
+  // only; seed 1's kappa is 0.999). Not "unreachable" (pass 1 reached m*), not converged; the
+  // result is the evaluation closest to both targets, which here is pass 2's point at r = 3
+  // (m 3.51 kappa, sigma_0 on target), not pass 1's final one (m 3.2 x 2.5^0.3 = 4.2).
   auto law = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
     const double r = sd / mean;
     return weibull_strengths(5.8 * mean, (2 + 2 / r) * std::pow(mean / 200e3, 0.3), seed, n);
@@ -310,13 +313,53 @@ TEST_CASE("calibrate: a target that m's drift with Av puts out of reach keeps th
   const auto r = calibrate(calibration_target<double>{3.2, 2.9e6}, o, law);
   INFO(r.message);
   CHECK(r.status == calibration_status::not_converged);
-  CHECK_THAT(r.message, Catch::Contains("the previous pass's point is kept"));
+  CHECK_THAT(r.message, Catch::Contains("the evaluation closest to both targets is kept"));
   CHECK(r.passes == 2);
-  // Pass 1's point: r where 2 + 2/r = 3.2 kappa (kappa within 4 sd of 1, plus the m tolerance).
-  const double tol = 4 * se_m300 + r.tolerance.m;
-  CHECK(double(r.ratio) >= 2 / (3.2 * std::exp(tol) - 2));
-  CHECK(double(r.ratio) <= 2 / (3.2 * std::exp(-tol) - 2));
-  CHECK(std::abs(double(r.search_sigma0) / 2.9e6 - 1) <= r.tolerance.sigma0);
+  auto miss = [&](const calibration_evaluation<double>& e) {
+    return std::max(std::abs(std::log(e.fit.m / 3.2)) / r.tolerance.m, std::abs(e.fit.sigma0 / 2.9e6 - 1) / r.tolerance.sigma0);
+  };
+  const calibration_evaluation<double>* best = nullptr;
+  const calibration_evaluation<double>* pass1_final = nullptr;
+  for (const auto& e : r.evaluations) {
+    if (e.phase == calibration_phase::verify) continue;
+    if (!best || miss(e) < miss(*best)) best = &e;
+    if (e.pass == 1 && e.phase == calibration_phase::scale) pass1_final = &e;
+  }
+  REQUIRE(best);
+  REQUIRE(pass1_final);
+  CHECK(r.mean == best->mean);
+  CHECK(r.sd == best->sd);
+  CHECK(r.search_m == best->fit.m);
+  CHECK(best->pass == 2);
+  CHECK(std::abs(std::log(r.search_m / 3.2)) < std::abs(std::log(pass1_final->fit.m / 3.2)));
+  CHECK(std::abs(r.search_sigma0 / 2.9e6 - 1) <= r.tolerance.sigma0);
+  CHECK(std::abs(double(r.ratio) - 3.0) <= 1e-9);  // the range's end nearest the target
   REQUIRE(r.verification);
-  CHECK(r.verification->mean == r.mean);
+  CHECK(r.verification->seed != o.seed);  // fresh seeds
+}
+
+TEST_CASE("calibrate: a later pass keeps to the evaluation budget", "[calibrate]") {
+  // As above with m ~ Av^0.5 and budgets of 5 to 12 scan and search evaluations: pass 1 takes the
+  // 4 scan points and its search, a later pass its steps and scan; together never more than the
+  // budget. Some of these budgets leave room for a second pass (checked: the case is exercised).
+  auto law = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
+    const double r = sd / mean;
+    return weibull_strengths(5.8 * mean, (2 + 2 / r) * std::pow(mean / 200e3, 0.5), seed, n);
+  };
+  std::size_t second_passes = 0;
+  for (std::size_t budget = 5; budget <= 12; ++budget) {
+    calibration_options o;
+    o.initial_mean = 200e3;
+    o.max_evaluations = budget;
+    const auto r = calibrate(calibration_target<double>{3.2, 2.9e6}, o, law);
+    INFO("budget " << budget << ": " << r.message);
+    std::size_t counted = 0;
+    for (const auto& e : r.evaluations)
+      counted += e.phase == calibration_phase::scan || e.phase == calibration_phase::search;
+    CHECK(counted <= budget);
+    CHECK(r.status == calibration_status::not_converged);
+    CHECK(r.verification);
+    second_passes += r.passes >= 2;
+  }
+  CHECK(second_passes > 0);
 }
