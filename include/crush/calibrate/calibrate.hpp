@@ -344,8 +344,9 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
   bool budget_out = false;
   std::string search_note;
   std::optional<calibration_evaluation<T>> last_scale;  // the last Av evaluation of the previous pass
-  // A later pass that cannot go on: the evaluation on the search seeds closest to both targets
-  // (the larger of its two misses, each in units of its tolerance) becomes the result.
+  // Not converged after a later pass (whichever way it ended): the evaluation on the search seeds
+  // closest to both targets (the larger of its two misses, each in units of its tolerance) becomes
+  // the result, not necessarily the last pass's point.
   auto keep_best = [&] {
     auto miss = [&](const calibration_evaluation<T>& e) {
       return std::max(std::abs(m_error(e)) / tol_m, std::abs(static_cast<double>(e.fit.sigma0) / s_star - 1) / tol_s);
@@ -358,7 +359,6 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
     res.ratio = best->ratio;
     res.search_m = best->fit.m;
     res.search_sigma0 = best->fit.sigma0;
-    res.status = calibration_status::not_converged;
     return detail::cat("the evaluation closest to both targets is kept (number ", best->number, ", pass ", best->pass,
                        ": SD/Av ", static_cast<double>(best->ratio), ", Av ", static_cast<double>(best->mean),
                        " Pa, m ", static_cast<double>(best->fit.m), ", sigma_0 ", static_cast<double>(best->fit.sigma0),
@@ -442,8 +442,8 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
                                 static_cast<double>(res.achievable_m_low), ", ",
                                 static_cast<double>(res.achievable_m_high), "], none across the target",
                                 budget_out ? detail::cat(" (the evaluation budget of ", opt.max_evaluations, " ran out)")
-                                           : std::string(),
-                                "; ", keep_best());
+                                           : std::string());
+      res.status = calibration_status::not_converged;
       break;
     }
     if (brackets.empty()) {
@@ -569,7 +569,8 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
       // A later pass's Av steps are short: a flat secant there is as likely the sampling noise of
       // two nearby evaluations as a sigma_0 that no longer grows; an earlier pass reached sigma_0*.
       res.message = detail::cat(res.message, "; in pass ", pass, " the secant of ln sigma_0 on ln Av was ", slope,
-                                " (below ", min_scale_slope, "); ", keep_best());
+                                " (below ", min_scale_slope, ")");
+      res.status = calibration_status::not_converged;
       break;
     }
     if (saturated) {
@@ -607,9 +608,9 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
       break;
     }
     res.status = calibration_status::not_converged;
-    // How far m moved between the search's Av and the final one (same r, same seeds).
-    const double drift = std::abs(detail::log_ratio(static_cast<double>(at.fit.m), static_cast<double>(chosen.fit.m)));
     if (!searched_ok) {
+      // How far m moved between the search's Av and the final one (same r, same seeds).
+      const double drift = std::abs(detail::log_ratio(static_cast<double>(at.fit.m), static_cast<double>(chosen.fit.m)));
       res.message = search_note;
       // If m did not move with Av, a search at the new Av meets the same jump: stop here.
       // If it did (the law is not homogeneous in Av), the curve at the new Av is another one.
@@ -623,6 +624,8 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
     if (counted >= opt.max_evaluations) break;
     last_scale = at;
   }
+
+  if (res.status == calibration_status::not_converged && res.passes > 1) res.message += "; " + keep_best();
 
   // ---- 4. verification on fresh seeds ----
   if (opt.verify && std::isfinite(static_cast<double>(res.mean))) {
