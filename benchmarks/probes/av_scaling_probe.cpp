@@ -1,11 +1,14 @@
 // Probe (not built by CMake): why sigma_0 grows faster than Av at fixed SD/Av under the event
 // solver (docs/reproducing-the-paper.md, claim 8). The event solver is piecewise linear and its
 // failure criteria are positively homogeneous in the forces, so a test with every strength scaled
-// by c is the test with every platen gap scaled by 1/c, scaled by c (forces) and c (displacements).
-// The only lengths of the problem that do not scale are the gaps between the sub-spheres and the
-// platens (the spheres that are not touching a platen at the start), the displacement cap and the
-// seating travel (the free travel: also the largest jump of a sphere at fixed displacement
-// after a break before the test ends as a mechanism). Prediction, if the gaps are the cause: a
+// by c is the test with every platen gap, and every other length of the solver, divided by c, its
+// forces and displacements multiplied by c. The lengths that do not scale: the gaps between the
+// sub-spheres and the platens (the spheres that are not touching a platen at the start), the
+// displacement cap, the free travel (the smallest radius: the most platen travel at zero
+// stiffness, and the largest jump of a sphere at fixed displacement after a break, before the
+// test ends as a mechanism; in the scaled frame it can only end a test earlier), and the
+// solver's length tolerance (relative to max |u| + D, which contain the seating's rigid motion,
+// so a fixed length). Prediction, if the gaps are the cause: a
 // test in which no sub-sphere with a gap takes platen load before the peak, at either c, has
 // peaks exactly in the ratio of the c; the tests whose peak is super-proportional are those in
 // which more sub-spheres touch the platens at the peak. The first c is the reference of ratios.
@@ -17,9 +20,9 @@
 //   g++ -std=c++20 -O2 -DNDEBUG -Iinclude -isystem /usr/include/eigen3 benchmarks/probes/av_scaling_probe.cpp -o /tmp/av_probe
 //   /tmp/av_probe R TESTS C1 C2 ...   (e.g. /tmp/av_probe 1.947 100 0.01 0.1 0.3 1 2 4)
 //   PROBE_FIRST=50 /tmp/av_probe 1.947 100 ...   (tests 50-99 only, to split a run over processes)
-//   PROBE_SOLVER=fire PROBE_SEAT=1 /tmp/av_probe 1.947 20 0.01 1 2   (FIRE: contacts not counted)
+//   PROBE_SOLVER=fire PROBE_SEAT=1 /tmp/av_probe 1.947 20 1 2   (FIRE: contacts not counted)
 // Prints one CSV row per test and scale: k,c,peak_N,disp_at_peak_m,contacts_start,contacts_at_peak,
-// gap_spheres_loaded_before_peak,reason; then, for each c != first, the ratio peak(c)/(c peak(c1)),
+// gap_spheres_loaded_before_peak,reason; then, for each c != first, the ratio peak(c)/((c/c1) peak(c1)),
 // split by whether a sub-sphere with a gap took platen load before the peak in either run.
 #include <crush/campaign/design.hpp>
 #include <crush/core/random.hpp>
@@ -75,6 +78,9 @@ struct contact_watch {
   template <class S>
   void on_step(const S& s, const crush::step_info<T>& i) {
     std::size_t now = 0;
+    // Set before the scan: a sphere that reaches a platen at the first report with a force is
+    // joining a loaded grain, not seating.
+    loaded = loaded || i.force_top > T(0);
     if constexpr (event_view<S>) {
       now = s.contacts_top() + s.contacts_bottom();
       const auto& p = s.particles();
@@ -91,7 +97,6 @@ struct contact_watch {
         }
       }
     }
-    loaded = loaded || i.force_top > T(0);
     if (i.force_top > peak) {
       peak = i.force_top;
       at_peak = now;

@@ -9,8 +9,15 @@ For each scale c of the strengths: the Weibull fit (crush fit, MLE, 90 % pivotal
 sigma = F/d^2 with d = 0.6 mm, the mean platen contacts at the peak, the share of tests with a
 sub-sphere with a gap at the start taking platen load after the grain was first loaded and before
 the peak, and, against the smallest c, the paired ratio F(c) c_ref / (F(c_ref) c): 1 if the test
-scales (homogeneity). Of the tests in which no such sphere took load at either c ("clean"):
-how many have the ratio 1 to 1e-9, and the largest |ratio - 1| among them.
+scales (homogeneity). Columns:
+  ratio_median, ratio_geomean   over all tests;
+  clean_exact_1e-9, clean_max_dev   over the tests in which no such sphere took load at either c
+                                    ("clean"): how many have the ratio 1 to 1e-9, the largest
+                                    |ratio - 1|;
+  gap_geomean, gap_below_1      over the other tests: the geometric mean of the ratio, and how
+                                many are below 1;
+  ended_mechanism               share of the tests that ended as a mechanism (the free travel);
+  d_ln_sigma0_d_ln_c            the local exponent of sigma_0, against the previous c.
 """
 import csv
 import json
@@ -46,7 +53,7 @@ def main():
     ref = cs[0]
     print(f"{len(ks)} tests complete at every c; reference c = {ref}")
     print("c,m,m_lo,m_hi,sigma0_Pa,sigma0_lo,sigma0_hi,contacts_at_peak,share_gap_loaded,"
-          "ratio_median,ratio_geomean,clean_exact_1e-9,clean_max_dev,d_ln_sigma0_d_ln_c")
+          "ratio_median,ratio_geomean,clean_exact_1e-9,clean_max_dev,gap_geomean,gap_below_1,ended_mechanism,d_ln_sigma0_d_ln_c")
     prev = None
     table = []
     for c in cs:
@@ -57,8 +64,9 @@ def main():
             fit = json.loads(subprocess.run([crush, "fit", "--json", t.name], check=True,
                                             capture_output=True, text=True).stdout)
         contacts = statistics.mean(int(rows[(k, c)]["contacts_at_peak"]) for k in ks)
+        mech = sum(rows[(k, c)]["reason"] == "mechanism" for k in ks) / len(ks)
         joined = [int(rows[(k, c)]["gap_spheres_loaded_before_peak"]) > 0 for k in ks]
-        ratios, exact, clean, dev = [], 0, 0, 0.0
+        ratios, exact, clean, dev, gap = [], 0, 0, 0.0, []
         for k in ks:
             a, b = rows[(k, ref)], rows[(k, c)]
             q = float(b["peak_N"]) * ref / (float(a["peak_N"]) * c)
@@ -67,14 +75,17 @@ def main():
                 clean += 1
                 exact += abs(q - 1) < 1e-9
                 dev = max(dev, abs(q - 1))
+            else:
+                gap.append(q)
         geo = math.exp(statistics.mean(math.log(q) for q in ratios))
+        gap_geo = f"{math.exp(statistics.mean(math.log(q) for q in gap)):.4f}" if gap else ""
         slope = ""
         if prev is not None:
             slope = f"{math.log(fit['sigma0'] / prev[1]) / math.log(c / prev[0]):.3f}"
         print(f"{c:g},{fit['m']:.3f},{fit['m_bounds'][0]:.3f},{fit['m_bounds'][1]:.3f},{fit['sigma0']:.4g},"
               f"{fit['sigma0_bounds'][0]:.4g},{fit['sigma0_bounds'][1]:.4g},{contacts:.2f},"
               f"{sum(joined) / len(ks):.2f},{statistics.median(ratios):.4f},{geo:.4f},"
-              f"{exact}/{clean},{dev:.2g},{slope}")
+              f"{exact}/{clean},{dev:.2g},{gap_geo},{sum(q < 1 for q in gap)}/{len(gap)},{mech:.2f},{slope}")
         prev = (c, fit["sigma0"])
         table.append((c, fit, contacts))
     if plot:
