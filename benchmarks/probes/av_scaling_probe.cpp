@@ -22,8 +22,8 @@
 //   PROBE_FIRST=50 /tmp/av_probe 1.947 100 ...   (tests 50-99 only, to split a run over processes)
 //   PROBE_SOLVER=fire PROBE_SEAT=1 /tmp/av_probe 1.947 20 1 2   (FIRE: contacts not counted)
 // Prints one CSV row per test and scale: k,c,peak_N,disp_at_peak_m,contacts_start,contacts_at_peak,
-// gap_spheres_loaded_before_peak,reason; then, for each c != first, the ratio peak(c)/((c/c1) peak(c1)),
-// split by whether a sub-sphere with a gap took platen load before the peak in either run.
+// gap_spheres_loaded_before_peak,reason. benchmarks/probes/av_scaling_summary.py makes the paired
+// ratios, the Weibull fits and the plot from it.
 #include <crush/campaign/design.hpp>
 #include <crush/core/random.hpp>
 #include <crush/fixture/configured_test.hpp>
@@ -39,12 +39,6 @@
 
 using T = double;
 
-struct row {
-  T peak = 0, disp = 0;
-  std::size_t c0 = 0, cpeak = 0, joins = 0;
-  std::string reason;
-};
-
 // Records the platen contacts at the start and at the peak, and how many sub-spheres that did not
 // touch a platen at the start carried platen force (overlap > 0) once the grain had been loaded
 // (a force > 0 on the top platen at an earlier step) and before the peak. The equilibrium at a
@@ -56,9 +50,10 @@ struct row {
 // u_z + D - gap_top, -u_z - gap_bottom.
 struct contact_watch {
   std::size_t start = 0, at_peak = 0, joins = 0, joins_at_peak = 0;
-  T peak = -1, zt = 0, zb = 0;
+  T peak = -1, tol = 0;
   bool loaded = false;
-  std::vector<std::uint8_t> counted;  // sphere seated before the load or already counted
+  std::vector<T> gap_top, gap_bottom;  // m, at the start (platens at the grain's extremes, as the solver)
+  std::vector<std::uint8_t> counted;   // sphere seated before the load or already counted
   template <class S>
   static constexpr bool event_view = requires(const S& s) { s.contacts_top(); };
   template <class S>
@@ -66,12 +61,18 @@ struct contact_watch {
     if constexpr (event_view<S>) {
       start = s.contacts_top() + s.contacts_bottom();
       const auto& p = s.particles();
-      zt = -1e300;
-      zb = 1e300;
+      T zt = -1e300, zb = 1e300;
       for (std::size_t k = 0; k < p.size(); ++k) {
         zt = std::max(zt, p.x0[k].z() + p.radius[k]);
         zb = std::min(zb, p.x0[k].z() - p.radius[k]);
       }
+      gap_top.resize(p.size());
+      gap_bottom.resize(p.size());
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        gap_top[k] = zt - (p.x0[k].z() + p.radius[k]);
+        gap_bottom[k] = (p.x0[k].z() - p.radius[k]) - zb;
+      }
+      tol = T(1e-12) * (zt - zb);
       counted.assign(p.size(), 0);
     }
   }
@@ -84,14 +85,13 @@ struct contact_watch {
     if constexpr (event_view<S>) {
       now = s.contacts_top() + s.contacts_bottom();
       const auto& p = s.particles();
-      const T d = s.displacement(), tol = T(1e-12) * (zt - zb);
+      const T d = s.displacement();
       for (std::size_t k = 0; k < p.size(); ++k) {
         if (counted[k]) continue;
-        const T gt = zt - (p.x0[k].z() + p.radius[k]), gb = (p.x0[k].z() - p.radius[k]) - zb;
-        const T ot = p.u[k].z() + d - gt, ob = -p.u[k].z() - gb;
+        const T ot = p.u[k].z() + d - gap_top[k], ob = -p.u[k].z() - gap_bottom[k];
         if (!loaded) {  // seating: these spheres are part of the unloaded start
           if (ot > -tol || ob > -tol) counted[k] = 1;
-        } else if ((gt > 0 && ot > 0) || (gb > 0 && ob > 0)) {
+        } else if ((gap_top[k] > 0 && ot > 0) || (gap_bottom[k] > 0 && ob > 0)) {
           counted[k] = 1;
           ++joins;
         }
@@ -110,10 +110,24 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: av_probe R TESTS C1 C2 ...\n");
     return 2;
   }
-  const T r = std::strtod(argv[1], nullptr);
-  const std::size_t n = std::strtoul(argv[2], nullptr, 10);
+  auto positive = [](const char* what, const char* text) {
+    char* end = nullptr;
+    const double v = std::strtod(text, &end);
+    if (end == text || *end != '\0' || !(v > 0) || !std::isfinite(v)) {
+      std::fprintf(stderr, "av_probe: %s must be a finite number > 0, got '%s'\n", what, text);
+      std::exit(2);
+    }
+    return T(v);
+  };
+  const T r = positive("R (SD/Av)", argv[1]);
+  const T tests = positive("TESTS", argv[2]);
+  const auto n = static_cast<std::size_t>(tests);
+  if (T(n) != tests) {
+    std::fprintf(stderr, "av_probe: TESTS must be a whole number, got '%s'\n", argv[2]);
+    return 2;
+  }
   std::vector<T> cs;
-  for (int a = 3; a < argc; ++a) cs.push_back(std::strtod(argv[a], nullptr));
+  for (int a = 3; a < argc; ++a) cs.push_back(positive("a scale factor c", argv[a]));
 
   crush::packing_options<T> p;
   p.count = 500;
@@ -136,7 +150,6 @@ int main(int argc, char** argv) {
   const T av = T(500e3);
   const crush::rectified_normal<T> law(av, r * av);
 
-  std::vector<std::vector<row>> rows(cs.size(), std::vector<row>(n));
   std::printf("k,c,peak_N,disp_at_peak_m,contacts_start,contacts_at_peak,gap_spheres_loaded_before_peak,reason\n");
   const char* first_env = std::getenv("PROBE_FIRST");  // tests PROBE_FIRST .. TESTS-1 (to split a run)
   const std::size_t first = first_env ? std::strtoul(first_env, nullptr, 10) : 0;
@@ -149,38 +162,9 @@ int main(int argc, char** argv) {
       for (auto& x : s.shear) x *= cs[j];
       contact_watch w;
       const crush::test_result<T> res = test.run(s, w);
-      rows[j][k] = {res.peak_force, res.displacement_at_peak, w.start, w.at_peak, w.joins_at_peak,
-                    crush::to_string(res.reason)};
       std::printf("%zu,%g,%.9g,%.6g,%zu,%zu,%zu,%s\n", k, cs[j], res.peak_force, res.displacement_at_peak, w.start,
-                  w.at_peak, w.joins_at_peak, rows[j][k].reason.c_str());
-      std::fflush(stdout);
+                  w.at_peak, w.joins_at_peak, crush::to_string(res.reason));
+      std::fflush(stdout);  // the rows so far survive an interrupted run
     }
-  }
-  for (std::size_t j = 1; j < cs.size(); ++j) {
-    std::vector<T> none, some;
-    double mean_c1 = 0, mean_cj = 0;
-    for (std::size_t k = first; k < n; ++k) {
-      const row& a = rows[0][k];
-      const row& b = rows[j][k];
-      const T ratio = b.peak / (cs[j] / cs[0] * a.peak);
-      (a.joins == 0 && b.joins == 0 ? none : some).push_back(ratio);
-      mean_c1 += static_cast<double>(a.cpeak);
-      mean_cj += static_cast<double>(b.cpeak);
-    }
-    auto summary = [](const char* what, std::vector<T> v) {
-      if (v.empty()) {
-        std::printf("# %s: none\n", what);
-        return;
-      }
-      std::sort(v.begin(), v.end());
-      double m = 0;
-      for (T x : v) m += std::log(x);
-      std::printf("# %s: %zu tests, ratio min %.9g median %.9g max %.9g geometric mean %.6g\n", what, v.size(),
-                  v.front(), v[v.size() / 2], v.back(), std::exp(m / static_cast<double>(v.size())));
-    };
-    std::printf("# c = %g against c = %g; mean platen contacts at the peak %.3g and %.3g\n", cs[j], cs[0],
-                mean_cj / static_cast<double>(n - first), mean_c1 / static_cast<double>(n - first));
-    summary("no sub-sphere with a gap loaded by a platen before either peak", none);
-    summary("some loaded, before a peak", some);
   }
 }

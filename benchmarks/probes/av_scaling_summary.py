@@ -3,8 +3,6 @@
 
 Usage: av_scaling_summary.py CRUSH_BINARY PROBE.csv [PROBE2.csv ...] [--plot OUT.png] [--av0 PA]
 
---av0 is the Av of c = 1 (the probe's 500 kPa) for the plot's axis.
-
 For each scale c of the strengths: the Weibull fit (crush fit, MLE, 90 % pivotal bounds) of
 sigma = F/d^2 with d = 0.6 mm, the mean platen contacts at the peak, the share of tests with a
 sub-sphere with a gap at the start taking platen load after the grain was first loaded and before
@@ -19,29 +17,25 @@ scales (homogeneity). Columns:
   ended_mechanism               share of the tests that ended as a mechanism (the free travel);
   d_ln_sigma0_d_ln_c            the local exponent of sigma_0, against the previous c.
 """
+import argparse
 import csv
 import json
 import math
 import statistics
 import subprocess
-import sys
 import tempfile
 
 D = 0.6e-3  # m, the particle's diameter (sigma = F/d^2)
 
 
 def main():
-    args = sys.argv[1:]
-    plot, av0 = None, 500e3
-    if "--plot" in args:
-        i = args.index("--plot")
-        plot = args[i + 1]
-        del args[i:i + 2]
-    if "--av0" in args:
-        i = args.index("--av0")
-        av0 = float(args[i + 1])
-        del args[i:i + 2]
-    crush, files = args[0], args[1:]
+    ap = argparse.ArgumentParser(description="Summary of av_scaling_probe's CSV rows.")
+    ap.add_argument("crush", help="the crush binary (its `fit` makes the Weibull fits)")
+    ap.add_argument("files", nargs="+", help="the probe's CSV output(s)")
+    ap.add_argument("--plot", help="write the figure to this PNG")
+    ap.add_argument("--av0", type=float, default=500e3, help="Av (Pa) of c = 1, for the plot's axis")
+    args = ap.parse_args()
+    crush, files, plot, av0 = args.crush, args.files, args.plot, args.av0
     rows = {}
     for f in files:
         with open(f) as h:
