@@ -8,6 +8,7 @@
 #include <crush/calibrate/campaign_model.hpp>
 #include <crush/io/csv.hpp>
 #include <crush/stats/bounds.hpp>
+#include <crush/stats/goodness_of_fit.hpp>
 #include <crush/stats/mle.hpp>
 
 #include <cstdio>
@@ -109,6 +110,12 @@ nlohmann::json evaluation_json(const calibration_evaluation<T>& e) {
   j["m_bounds"] = pair(static_cast<double>(e.bounds.m_low), static_cast<double>(e.bounds.m_high));
   j["sigma0"] = number(static_cast<double>(e.fit.sigma0));
   j["sigma0_bounds"] = pair(static_cast<double>(e.bounds.sigma0_low), static_cast<double>(e.bounds.sigma0_high));
+  // The fit's quality: Stephens' A* against its 5 % point (D'Agostino & Stephens 1986, Table 4.17).
+  const double a2 = static_cast<double>(e.anderson_darling);
+  const double a_star = stats::anderson_darling_modified(a2, e.n_fitted);
+  j["anderson_darling"] = number(a2);
+  j["anderson_darling_modified"] = number(a_star);
+  j["weibull_rejected_5pct"] = a_star > stats::weibull_anderson_darling_point(0.05);
   j["reused"] = e.reused;
   j["cached"] = e.cached;
   j["dir"] = e.location;
@@ -118,7 +125,7 @@ nlohmann::json evaluation_json(const calibration_evaluation<T>& e) {
 
 inline const char* csv_header =
     "evaluation,phase,pass,mean_Pa,sd_Pa,sd_over_mean,seed,tests,n_fitted,n_zero_strength,capped,m,m_low,m_high,"
-    "sigma0_Pa,sigma0_low_Pa,sigma0_high_Pa,reused,wall_seconds,dir\n";
+    "sigma0_Pa,sigma0_low_Pa,sigma0_high_Pa,anderson_darling,reused,wall_seconds,dir\n";
 
 template <std::floating_point T>
 std::string csv_row(const calibration_evaluation<T>& e) {
@@ -126,7 +133,8 @@ std::string csv_row(const calibration_evaluation<T>& e) {
   return crush::detail::cat(e.number, ',', name(e.phase), ',', e.pass, ',', g(e.mean), ',', g(e.sd), ',', g(e.ratio),
                             ',', e.seed, ',', e.tests, ',', e.n_fitted, ',', e.n_zero, ',', e.capped, ',', g(e.fit.m), ',',
                             g(e.bounds.m_low), ',', g(e.bounds.m_high), ',', g(e.fit.sigma0), ',',
-                            g(e.bounds.sigma0_low), ',', g(e.bounds.sigma0_high), ',', (e.reused || e.cached ? 1 : 0),
+                            g(e.bounds.sigma0_low), ',', g(e.bounds.sigma0_high), ',', g(e.anderson_darling), ',',
+                            (e.reused || e.cached ? 1 : 0),
                             ',', fmt(e.wall_seconds, "%.3f"), ',',
                             std::filesystem::path(e.location).filename().string(), '\n');
 }
@@ -332,6 +340,13 @@ int run_calibrate_command(const calibrate_command& c) {
            << "] (" << fmt(100 * opt.confidence, "%.0f") << " % bounds)\n"
            << "  target m " << (r.m_in_bounds ? "within" : "OUTSIDE") << " the bounds, target sigma_0 "
            << (r.sigma0_in_bounds ? "within" : "OUTSIDE") << " the bounds\n";
+        const double a2 = static_cast<double>(v.anderson_darling);
+        const double a_star = stats::anderson_darling_modified(a2, v.n_fitted);
+        const double point = stats::weibull_anderson_darling_point(0.05);
+        os << "  verification's fit: Anderson-Darling A^2 " << fmt(a2, "%.3g") << ", A^2 (1 + 0.2/sqrt n) "
+           << fmt(a_star, "%.3g") << " against the 5 % point " << fmt(point, "%.3g") << ": the Weibull law is "
+           << (a_star > point ? "REJECTED (m and sigma_0 match a sample that is not Weibull)" : "not rejected")
+           << "\n";
       }
     }
     os << "  " << r.evaluations.size() << " evaluations (" << r.model_calls << " campaigns, " << reused

@@ -100,6 +100,12 @@ class TestCalibrateRun(CrushTestCase):
             self.assertTrue(os.path.exists(os.path.join(out, "evaluations", d, "results.csv")))
         verification = j["verification"]
         self.assertEqual(verification["seed"], 2)  # --seed 1 + 1
+        # The fit's quality is reported with Stephens' modification (A^2 (1 + 0.2/sqrt n)).
+        n = verification["n_fitted"]
+        self.assertAlmostEqual(verification["anderson_darling_modified"],
+                               verification["anderson_darling"] * (1 + 0.2 / n ** 0.5), places=9)
+        self.assertEqual(verification["weibull_rejected_5pct"],
+                         verification["anderson_darling_modified"] > 0.757)
         self.assertEqual(j["reused_evaluations"], 0)
 
         # The same command again: every evaluation is read back, nothing is run, same result.

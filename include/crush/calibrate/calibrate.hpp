@@ -7,6 +7,7 @@
 
 #include <crush/core/error.hpp>
 #include <crush/stats/bounds.hpp>
+#include <crush/stats/goodness_of_fit.hpp>
 #include <crush/stats/mle.hpp>
 #include <crush/stats/weibull_fit.hpp>
 
@@ -173,6 +174,9 @@ struct calibration_evaluation {
   std::size_t capped = 0;    ///< tests the model says ended at a cap, not by breaking (their sigma is a lower bound)
   stats::weibull_fit<T> fit;        ///< maximum-likelihood Weibull fit of the n_fitted strengths
   stats::weibull_bounds<T> bounds;  ///< pivotal bounds of the fit at calibration_options::confidence
+  /// Anderson–Darling A^2 of the n_fitted strengths against the fit: matching m and sigma_0 does not
+  /// make the sample Weibull (stats::anderson_darling_modified and weibull_anderson_darling_point test it).
+  T anderson_darling = std::numeric_limits<T>::quiet_NaN();
   bool reused = false;       ///< the model read it back (a resumed campaign)
   bool cached = false;       ///< asked for before in this calibration (no model call)
   std::string location;      ///< where the model says the sample is (forward_sample::location)
@@ -312,6 +316,7 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
       try {
         e.fit = stats::fit_weibull_mle(std::span<const T>(x));
         e.bounds = stats::confidence_bounds(e.fit, static_cast<T>(opt.confidence));
+        e.anderson_darling = stats::anderson_darling(std::span<const T>(x), e.fit);
       } catch (const invalid_argument& err) {
         throw numerical_error(detail::cat("calibration: no Weibull fit of the ", x.size(), " strengths at Av ", mean,
                                           " Pa, SD ", sd, " Pa (seed ", seed, "): ", err.what()));

@@ -2,6 +2,7 @@
 // against a fitted Weibull law. Anderson & Darling (1954); Stephens (1974), JASA 69:730.
 #pragma once
 
+#include <crush/core/error.hpp>
 #include <crush/stats/concepts.hpp>
 #include <crush/stats/detail/numeric.hpp>
 #include <crush/stats/kolmogorov.hpp>
@@ -91,6 +92,32 @@ T anderson_darling(std::span<const T> x, const weibull_fit<T>& f) {
   std::vector<T> lf, ls;
   detail::sorted_log_probabilities(x, f, lf, ls);
   return detail::anderson_darling_sorted<T>(lf, ls);
+}
+
+/// Stephens' modified statistic A* = A^2 (1 + 0.2/sqrt(n)) of a Weibull fit with both parameters
+/// estimated (Stephens 1977; D'Agostino & Stephens 1986, Table 4.17): its upper-tail points
+/// hardly depend on n, so weibull_anderson_darling_point applies at every n. Throws
+/// invalid_argument if n is 0 or A^2 is negative or not finite.
+template <std::floating_point T>
+T anderson_darling_modified(T a2, std::size_t n) {
+  if (n == 0) throw invalid_argument("modified Anderson–Darling statistic: the sample size must be > 0, got 0");
+  if (!std::isfinite(a2) || a2 < T(0))
+    throw invalid_argument(crush::detail::cat("modified Anderson–Darling statistic: A^2 must be finite and >= 0, got ", a2));
+  return a2 * (T(1) + T(0.2) / std::sqrt(static_cast<T>(n)));
+}
+
+/// The upper-tail point of A* (anderson_darling_modified) at significance `alpha` for the
+/// Weibull law with both parameters estimated: 0.474, 0.637, 0.757, 0.877, 1.038 at alpha =
+/// 0.25, 0.10, 0.05, 0.025, 0.01 (D'Agostino & Stephens 1986, Table 4.17, extreme-value case 3).
+/// A* above it rejects the Weibull law at that level. Other alpha: invalid_argument naming it
+/// (bootstrap_p_values gives a p-value at any level).
+inline double weibull_anderson_darling_point(double alpha) {
+  constexpr double levels[] = {0.25, 0.10, 0.05, 0.025, 0.01};
+  constexpr double points[] = {0.474, 0.637, 0.757, 0.877, 1.038};
+  for (std::size_t k = 0; k < 5; ++k)
+    if (std::abs(alpha - levels[k]) <= 1e-12) return points[k];
+  throw invalid_argument(crush::detail::cat("Weibull Anderson–Darling point: the significance must be one of 0.25, 0.1, ",
+                                     "0.05, 0.025, 0.01 (D'Agostino & Stephens 1986, Table 4.17), got ", alpha));
 }
 
 /// Kolmogorov–Smirnov D of a complete sample against the fitted Weibull law, with the p-value

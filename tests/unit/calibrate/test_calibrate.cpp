@@ -107,6 +107,10 @@ TEMPLATE_TEST_CASE("calibrate recovers (Av, SD) of a synthetic law", "[calibrate
         4 * std::sqrt(2.0) * se_eta300 / g_low + r.tolerance.sigma0);
   CHECK(r.verification->bounds.m_low < r.verification->fit.m);
   CHECK(r.verification->bounds.m_high > r.verification->fit.m);
+  // The verification's A^2 is that of its strengths (the model again, same seed) against its fit.
+  const auto xv = law(r.verification->mean, r.verification->sd, r.verification->seed, r.verification->tests);
+  CHECK(double(r.verification->anderson_darling) ==
+        Approx(double(stats::anderson_darling(std::span<const TestType>(xv), r.verification->fit))));
 }
 
 TEST_CASE("calibrate: common random numbers make the search cheap and repeatable", "[calibrate]") {

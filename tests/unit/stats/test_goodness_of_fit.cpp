@@ -149,3 +149,36 @@ TEST_CASE("fitted-parameter KS p-values are conservative; the bootstrap ones are
   const auto again = cs::bootstrap_p_values(mix, fm, resamples, 5);
   CHECK(again.ks_p == pm.ks_p);
 }
+
+TEST_CASE("Stephens' points of the modified A^2 hold their level for fitted Weibull samples", "[stats][gof]") {
+  // Under the Weibull hypothesis with m and sigma0 fitted, A* = A^2 (1 + 0.2/sqrt n) exceeds the
+  // point of level alpha in a fraction alpha of samples (the distribution depends on n only: the
+  // fit is equivariant, so m = 3, sigma0 = 1 loses nothing). Over N samples the count of
+  // rejections is binomial(N, alpha): the checks allow 4 of its standard deviations.
+#ifdef CRUSH_SANITIZED
+  const std::size_t samples = 2000;
+#else
+  const std::size_t samples = 20000;
+#endif
+  auto g = crush::make_stream(47, 3);
+  std::vector<double> x(50);
+  std::size_t over05 = 0, over01 = 0;
+  for (std::size_t s = 0; s < samples; ++s) {
+    for (double& v : x) v = cs::sample_weibull(g, 3.0, 1.0);
+    const double a = cs::anderson_darling_modified(cs::anderson_darling(x, cs::fit_weibull_mle(x)), x.size());
+    over05 += a > cs::weibull_anderson_darling_point(0.05);
+    over01 += a > cs::weibull_anderson_darling_point(0.01);
+  }
+  const double nn = static_cast<double>(samples);
+  CHECK(std::abs(static_cast<double>(over05) - 0.05 * nn) < 4 * std::sqrt(nn * 0.05 * 0.95));
+  CHECK(std::abs(static_cast<double>(over01) - 0.01 * nn) < 4 * std::sqrt(nn * 0.01 * 0.99));
+
+  // The points rise with the level's strictness; A* is A^2 scaled; bad input is named.
+  CHECK(cs::weibull_anderson_darling_point(0.25) < cs::weibull_anderson_darling_point(0.1));
+  CHECK(cs::weibull_anderson_darling_point(0.025) < cs::weibull_anderson_darling_point(0.01));
+  CHECK(cs::anderson_darling_modified(1.0, 100) == Approx(1.02));
+  CHECK_THROWS_WITH(cs::weibull_anderson_darling_point(0.2), Catch::Contains("got 0.2"));
+  CHECK_THROWS_WITH(cs::anderson_darling_modified(1.0, 0), Catch::Contains("got 0"));
+  CHECK_THROWS_WITH(cs::anderson_darling_modified(-1.0, 10), Catch::Contains("got -1"));
+  CHECK_THROWS_WITH(cs::anderson_darling_modified(std::nan(""), 10), Catch::Contains("got nan"));
+}
