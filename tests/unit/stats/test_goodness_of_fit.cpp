@@ -154,7 +154,11 @@ TEST_CASE("Stephens' points of the modified A^2 hold their level for fitted Weib
   // Under the Weibull hypothesis with m and sigma0 fitted, A* = A^2 (1 + 0.2/sqrt n) exceeds the
   // point of level alpha in a fraction alpha of samples (the distribution depends on n only: the
   // fit is equivariant, so m = 3, sigma0 = 1 loses nothing). Over N samples the count of
-  // rejections is binomial(N, alpha): the checks allow 4 of its standard deviations.
+  // rejections is binomial(N, level): the checks allow 4 of its standard deviations, plus the
+  // table's own error at finite n (its points are asymptotic; with Stephens' modification the
+  // level at n = 50 is 5.36 % and 1.10 %, measured on 400 000 samples of seed (47, 3), 5.41 % on
+  // other seeds): 0.5 and 0.2 percentage points, so a wrong point (0.637 or 0.877 for 0.757:
+  // levels near 10 % and 2.5 %) or a missing modification still fails.
 #ifdef CRUSH_SANITIZED
   const std::size_t samples = 2000;
 #else
@@ -170,8 +174,8 @@ TEST_CASE("Stephens' points of the modified A^2 hold their level for fitted Weib
     over01 += a > cs::weibull_anderson_darling_point(0.01);
   }
   const double nn = static_cast<double>(samples);
-  CHECK(std::abs(static_cast<double>(over05) - 0.05 * nn) < 4 * std::sqrt(nn * 0.05 * 0.95));
-  CHECK(std::abs(static_cast<double>(over01) - 0.01 * nn) < 4 * std::sqrt(nn * 0.01 * 0.99));
+  CHECK(std::abs(static_cast<double>(over05) - 0.05 * nn) < 4 * std::sqrt(nn * 0.05 * 0.95) + 0.005 * nn);
+  CHECK(std::abs(static_cast<double>(over01) - 0.01 * nn) < 4 * std::sqrt(nn * 0.01 * 0.99) + 0.002 * nn);
 
   // The points rise with the level's strictness; A* is A^2 scaled; bad input is named.
   CHECK(cs::weibull_anderson_darling_point(0.25) < cs::weibull_anderson_darling_point(0.1));
