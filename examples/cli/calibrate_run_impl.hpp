@@ -113,14 +113,8 @@ nlohmann::json evaluation_json(const calibration_evaluation<T>& e) {
   j["sigma0"] = number(static_cast<double>(e.fit.sigma0));
   j["sigma0_bounds"] = pair(static_cast<double>(e.bounds.sigma0_low), static_cast<double>(e.bounds.sigma0_high));
   // The fit's quality: Stephens' A* against its 5 % point (D'Agostino & Stephens 1986, Table 4.17).
-  // (null, not a throw that would lose calibration.json, if A^2 were ever not finite).
-  const double a2 = static_cast<double>(e.anderson_darling);
-  const bool a2_ok = std::isfinite(a2) && a2 >= 0 && e.n_fitted > 0;
-  const double a_star = a2_ok ? stats::anderson_darling_modified(a2, e.n_fitted) : a2;
-  j["anderson_darling"] = number(a2);
-  j["anderson_darling_modified"] = number(a_star);
-  j["weibull_rejected_5pct"] =
-      a2_ok ? nlohmann::json(a_star > stats::weibull_anderson_darling_point(0.05)) : nlohmann::json(nullptr);
+  j["anderson_darling"] = number(static_cast<double>(e.anderson_darling));
+  add_weibull_verdict(j, weibull_test_5pct(static_cast<double>(e.anderson_darling), e.n_fitted));
   j["reused"] = e.reused;
   j["cached"] = e.cached;
   j["dir"] = e.location;
@@ -345,17 +339,10 @@ int run_calibrate_command(const calibrate_command& c) {
            << "] (" << fmt(100 * opt.confidence, "%.0f") << " % bounds)\n"
            << "  target m " << (r.m_in_bounds ? "within" : "OUTSIDE") << " the bounds, target sigma_0 "
            << (r.sigma0_in_bounds ? "within" : "OUTSIDE") << " the bounds\n";
-        const double a2 = static_cast<double>(v.anderson_darling);
-        const double a_star = std::isfinite(a2) && a2 >= 0 && v.n_fitted > 0
-                                  ? stats::anderson_darling_modified(a2, v.n_fitted)
-                                  : std::numeric_limits<double>::quiet_NaN();
-        const double point = stats::weibull_anderson_darling_point(0.05);
-        os << "  verification's fit: Anderson-Darling A^2 " << fmt(a2, "%.3g") << ", A^2 (1 + 0.2/sqrt n) "
-           << fmt(a_star, "%.3g") << " against the 5 % point " << fmt(point, "%.3g") << ": the Weibull law is "
-           << (!std::isfinite(a_star) ? "not tested (A^2 not finite)"
-               : a_star > point       ? "REJECTED (m and sigma_0 match a sample that is not Weibull)"
-                                      : "not rejected")
-           << "\n";
+        const auto verdict = weibull_test_5pct(static_cast<double>(v.anderson_darling), v.n_fitted);
+        os << "  verification's fit: Anderson-Darling A^2 " << fmt(static_cast<double>(v.anderson_darling)) << ", "
+           << weibull_verdict_text(verdict)
+           << (verdict.rejected ? " (m and sigma_0 match a sample that is not Weibull)" : "") << "\n";
       }
     }
     os << "  " << r.evaluations.size() << " evaluations (" << r.model_calls << " campaigns, " << reused

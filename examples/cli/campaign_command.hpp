@@ -8,7 +8,6 @@
 
 #include <crush/agglomerate/bonds.hpp>
 #include <crush/campaign/campaign.hpp>
-#include <crush/stats/goodness_of_fit.hpp>
 #include <crush/io/agglomerate_csv.hpp>
 
 #include <atomic>
@@ -268,13 +267,7 @@ void print_campaign_summary(std::ostream& os, const campaign_result<T>& r, const
        << "  fit quality: Anderson-Darling A^2 " << g6(static_cast<double>(s.anderson_darling))
        << ", Kolmogorov-Smirnov D " << g6(static_cast<double>(s.ks.statistic)) << " (p = "
        << g6(static_cast<double>(s.ks.p_value)) << " for a fixed law: conservative)\n";
-    if (std::isfinite(static_cast<double>(s.anderson_darling)) && s.anderson_darling >= 0 && s.fit->n > 0) {
-      // Stephens' A* against its 5 % point with both parameters fitted (D'Agostino & Stephens 1986, Table 4.17).
-      const double a_star = stats::anderson_darling_modified(static_cast<double>(s.anderson_darling), s.fit->n);
-      const double point = stats::weibull_anderson_darling_point(0.05);
-      os << "  A^2 (1 + 0.2/sqrt n) " << g6(a_star) << " against the 5 % point " << g6(point)
-         << (a_star > point ? ": the Weibull law is rejected" : ": the Weibull law is not rejected") << "\n";
-    }
+    os << "  " << weibull_verdict_text(weibull_test_5pct(static_cast<double>(s.anderson_darling), s.fit->n)) << "\n";
     os << "\nconvergence (running fit every " << s.convergence_every << " tests)\n"
        << "      n          m   m bounds                  sigma_0 (Pa)   sigma_0 bounds\n";
     for (const auto& p : s.convergence) {

@@ -5,7 +5,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <crush/stats/goodness_of_fit.hpp>
+
 #include <cmath>
+#include <cstddef>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -44,5 +48,38 @@ inline nlohmann::json number(double x) {
 
 /// [low, high] as a JSON array.
 inline nlohmann::json pair(double lo, double hi) { return nlohmann::json::array({number(lo), number(hi)}); }
+
+/// The Weibull law tested at 5 % on a maximum-likelihood fit: Stephens' A* = A^2 (1 + 0.2/sqrt n)
+/// against its point 0.757 (D'Agostino & Stephens 1986, Table 4.17). `valid` is false (and A*
+/// NaN) when A^2 is not finite (a censored sample) or n is 0: no verdict, never a throw.
+struct weibull_verdict {
+  double a_star = std::nan("");  ///< A^2 (1 + 0.2/sqrt n)
+  double point = 0;              ///< the 5 % point
+  bool valid = false;            ///< A* could be computed
+  bool rejected = false;         ///< A* > point
+};
+inline weibull_verdict weibull_test_5pct(double a2, std::size_t n) {
+  weibull_verdict v;
+  v.point = stats::weibull_anderson_darling_point(0.05);
+  if (!std::isfinite(a2) || a2 < 0 || n == 0) return v;
+  v.a_star = stats::anderson_darling_modified(a2, n);
+  v.valid = true;
+  v.rejected = v.a_star > v.point;
+  return v;
+}
+/// "A^2 (1 + 0.2/sqrt n) 4.4 against the 5 % point 0.757: the Weibull law is rejected" (the same
+/// words in crush fit, campaign and calibrate).
+inline std::string weibull_verdict_text(const weibull_verdict& v) {
+  if (!v.valid) return "A^2 (1 + 0.2/sqrt n) not computed (A^2 not finite): the Weibull law is not tested";
+  char b[160];
+  std::snprintf(b, sizeof b, "A^2 (1 + 0.2/sqrt n) %.6g against the 5 %% point %.6g: the Weibull law is %s", v.a_star,
+                v.point, v.rejected ? "rejected" : "not rejected");
+  return b;
+}
+/// Adds `anderson_darling_modified` and `weibull_rejected_5pct` (null without a verdict) to j.
+inline void add_weibull_verdict(nlohmann::json& j, const weibull_verdict& v) {
+  j["anderson_darling_modified"] = number(v.a_star);
+  j["weibull_rejected_5pct"] = v.valid ? nlohmann::json(v.rejected) : nlohmann::json(nullptr);
+}
 
 }  // namespace crush::cli

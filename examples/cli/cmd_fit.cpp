@@ -297,6 +297,7 @@ void run_fit(const fit_options& o) {
       j["wald"]["estimator"] = "mle";  // Wald bounds come from the likelihood, also for --method ls
       j["log_likelihood"] = number(f.log_likelihood);
       j["anderson_darling"] = number(ad);
+      add_weibull_verdict(j, ls ? weibull_verdict{} : weibull_test_5pct(ad, s.x.size()));  // MLE only (Table 4.17)
       j["ks_statistic"] = number(ks.statistic);
       j["ks_p_value"] = number(ks.p_value);
       j["ks_p_value_note"] =
@@ -361,12 +362,7 @@ void run_fit(const fit_options& o) {
       std::cout << "\nfit quality\n"
                 << "  Anderson-Darling A^2   " << fmt(ad);
       if (boot_p) std::cout << "   (bootstrap p = " << fmt(boot_p->anderson_darling_p) << ")";
-      if (!ls) {  // Stephens' A* and its 5 % point for maximum-likelihood parameters (D'Agostino & Stephens 1986, Table 4.17)
-        const double a_star = cs::anderson_darling_modified(ad, s.x.size());
-        const double point = cs::weibull_anderson_darling_point(0.05);
-        std::cout << "\n  A^2 (1 + 0.2/sqrt n)   " << fmt(a_star) << "   (5 % point " << fmt(point) << ": Weibull law "
-                  << (a_star > point ? "rejected" : "not rejected") << ")";
-      }
+      if (!ls) std::cout << "\n  " << weibull_verdict_text(weibull_test_5pct(ad, s.x.size()));  // MLE only (Table 4.17)
       std::cout << "\n  Kolmogorov-Smirnov D   " << fmt(ks.statistic) << "   (p = " << fmt(ks.p_value)
                 << " for a fixed law: conservative";
       if (boot_p) std::cout << "; bootstrap p = " << fmt(boot_p->ks_p);

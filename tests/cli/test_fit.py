@@ -66,6 +66,10 @@ class FitJson(CrushTestCase):
         self.assertLess(j["sigma0"], hi)
         self.assertLess(j["m_unbiased"], j["m"])  # b(n) < 1: m_hat is biased upwards
         self.assertGreater(j["ks_p_value"], 0)
+        # Stephens' A* = A^2 (1 + 0.2/sqrt n) against the 5 % point 0.757 (Table 4.17).
+        self.assertAlmostEqual(j["anderson_darling_modified"],
+                               j["anderson_darling"] * (1 + 0.2 / math.sqrt(60)), places=12)
+        self.assertEqual(j["weibull_rejected_5pct"], j["anderson_darling_modified"] > 0.757)
         self.assertLessEqual(j["ks_p_value"], 1)
 
     def test_least_squares_keys(self):
@@ -73,6 +77,7 @@ class FitJson(CrushTestCase):
         for k in MLE_KEYS + ("r_squared", "positions"):
             self.assertIn(k, j)
         self.assertEqual(j["method"], "ls")
+        self.assertIsNone(j["weibull_rejected_5pct"])  # Stephens' points are for MLE parameters only
         self.assertEqual(j["positions"], "median-rank")
         self.assertGreater(j["r_squared"], 0.8)
         self.assertLessEqual(j["r_squared"], 1)
@@ -137,6 +142,8 @@ class FitJson(CrushTestCase):
         self.assertEqual(j["failures"], 34)
         self.assertEqual(j["bounds_method"], "wald")
         self.assertIsNone(j["anderson_darling"])
+        self.assertIsNone(j["anderson_darling_modified"])  # no A^2, no verdict
+        self.assertIsNone(j["weibull_rejected_5pct"])
         # Treating the censored values as failures biases sigma0 down (they are lower bounds).
         with open(CENSORED) as f:
             rows = [l.split(",")[0] for l in f if l[0].isdigit()]
@@ -164,6 +171,7 @@ class FitJson(CrushTestCase):
         self.assertIn("maximum likelihood", out)
         self.assertIn("90 % bounds (pivotal)", out)
         self.assertIn("Anderson-Darling", out)
+        self.assertIn("against the 5 % point 0.757: the Weibull law is not rejected", out)
         rc, out, err = run("fit", SIZES, "--sizes")
         self.assertEqual(rc, 0, err)
         self.assertIn("-3/m", out)

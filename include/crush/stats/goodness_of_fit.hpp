@@ -96,8 +96,8 @@ T anderson_darling(std::span<const T> x, const weibull_fit<T>& f) {
 
 /// Stephens' modified statistic A* = A^2 (1 + 0.2/sqrt(n)) of a Weibull fit with both parameters
 /// estimated by maximum likelihood (Stephens 1977; D'Agostino & Stephens 1986, Table 4.17): its
-/// upper-tail points hardly depend on n (simulated levels 5.1-5.4 % at the 5 % point for n = 10
-/// to 300), so weibull_anderson_darling_point applies at every n. Not for least-squares fits
+/// upper-tail points hardly depend on n (simulated level 5.36 % at the 5 % point for n = 50, on
+/// 400 000 samples), so weibull_anderson_darling_point applies at every n. Not for least-squares fits
 /// (their A^2 has another distribution: bootstrap_p_values with ls_estimator). Throws
 /// invalid_argument if n is 0 or A^2 is negative or not finite.
 template <std::floating_point T>

@@ -158,7 +158,9 @@ TEST_CASE("Stephens' points of the modified A^2 hold their level for fitted Weib
   // table's own error at finite n (its points are asymptotic; with Stephens' modification the
   // level at n = 50 is 5.36 % and 1.10 %, measured on 400 000 samples of seed (47, 3), 5.41 % on
   // other seeds): 0.5 and 0.2 percentage points, so a wrong point (0.637 or 0.877 for 0.757:
-  // levels near 10 % and 2.5 %) or a missing modification still fails.
+  // levels near 10.5 % and 2.6 %, from the table's slope) still fails. A missing modification
+  // factor (1.028 at n = 50: levels about 4.7 % and 0.9 %) would pass here; the exact value of
+  // anderson_darling_modified is checked below.
 #ifdef CRUSH_SANITIZED
   const std::size_t samples = 2000;
 #else
