@@ -8,7 +8,6 @@
 #include <crush/calibrate/campaign_model.hpp>
 #include <crush/io/csv.hpp>
 #include <crush/stats/bounds.hpp>
-#include <crush/stats/goodness_of_fit.hpp>
 #include <crush/stats/mle.hpp>
 
 #include <cmath>
@@ -16,7 +15,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <string>

@@ -49,24 +49,9 @@ inline nlohmann::json number(double x) {
 /// [low, high] as a JSON array.
 inline nlohmann::json pair(double lo, double hi) { return nlohmann::json::array({number(lo), number(hi)}); }
 
-/// The Weibull law tested at 5 % on a maximum-likelihood fit: Stephens' A* = A^2 (1 + 0.2/sqrt n)
-/// against its point 0.757 (D'Agostino & Stephens 1986, Table 4.17). `valid` is false (and A*
-/// NaN) when A^2 is not finite (a censored sample) or n is 0: no verdict, never a throw.
-struct weibull_verdict {
-  double a_star = std::nan("");  ///< A^2 (1 + 0.2/sqrt n)
-  double point = 0;              ///< the 5 % point
-  bool valid = false;            ///< A* could be computed
-  bool rejected = false;         ///< A* > point
-};
-inline weibull_verdict weibull_test_5pct(double a2, std::size_t n) {
-  weibull_verdict v;
-  v.point = stats::weibull_anderson_darling_point(0.05);
-  if (!std::isfinite(a2) || a2 < 0 || n == 0) return v;
-  v.a_star = stats::anderson_darling_modified(a2, n);
-  v.valid = true;
-  v.rejected = v.a_star > v.point;
-  return v;
-}
+/// The Weibull law tested at 5 % on a maximum-likelihood fit (stats::weibull_anderson_darling_test).
+using weibull_verdict = stats::weibull_anderson_darling_verdict;
+inline weibull_verdict weibull_test_5pct(double a2, std::size_t n) { return stats::weibull_anderson_darling_test(a2, n); }
 /// "A^2 (1 + 0.2/sqrt n) 4.4 against the 5 % point 0.757: the Weibull law is rejected" (the same
 /// words in crush fit, campaign and calibrate).
 inline std::string weibull_verdict_text(const weibull_verdict& v) {

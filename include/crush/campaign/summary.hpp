@@ -191,16 +191,11 @@ detail::json_value summary_json(const campaign_summary<T>& s) {
   j.set("bounds_method", json_value::string(s.fit ? std::string(stats::name(s.bounds.method)) : std::string()));
   j.set("log_likelihood", s.fit ? json_value::number(s.fit->log_likelihood) : json_value());
   j.set("anderson_darling", json_value::number(s.anderson_darling));
-  {  // Stephens' A* against its 5 % point (D'Agostino & Stephens 1986, Table 4.17); null without A^2.
-    const bool ok = s.fit && std::isfinite(static_cast<double>(s.anderson_darling)) && s.anderson_darling >= 0 &&
-                    s.fit->n > 0;
-    const double a_star =
-        ok ? static_cast<double>(stats::anderson_darling_modified(s.anderson_darling, s.fit->n))
-           : std::numeric_limits<double>::quiet_NaN();
-    j.set("anderson_darling_modified", json_value::number(a_star));
-    j.set("weibull_rejected_5pct",
-          ok ? json_value::boolean(a_star > stats::weibull_anderson_darling_point(0.05)) : json_value());
-  }
+  // Stephens' A* against its 5 % point (D'Agostino & Stephens 1986, Table 4.17); null without A^2.
+  const auto verdict = s.fit ? stats::weibull_anderson_darling_test(s.anderson_darling, s.fit->n)
+                             : stats::weibull_anderson_darling_verdict{};
+  j.set("anderson_darling_modified", json_value::number(verdict.a_star));
+  j.set("weibull_rejected_5pct", verdict.valid ? json_value::boolean(verdict.rejected) : json_value());
   j.set("ks_statistic", json_value::number(s.ks.statistic));
   j.set("ks_p_value", json_value::number(s.ks.p_value));
   j.set("ks_p_value_note", json_value::string("Kolmogorov distribution for a fully specified law: conservative for "

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -120,6 +121,27 @@ inline double weibull_anderson_darling_point(double alpha) {
     if (std::abs(alpha - levels[k]) <= 1e-12) return points[k];
   throw invalid_argument(crush::detail::cat("Weibull Anderson–Darling point: the significance must be one of 0.25, 0.1, ",
                                      "0.05, 0.025, 0.01 (D'Agostino & Stephens 1986, Table 4.17), got ", alpha));
+}
+
+/// The Weibull law tested at a fixed level on a maximum-likelihood fit: A* against its point.
+struct weibull_anderson_darling_verdict {
+  double a_star = std::numeric_limits<double>::quiet_NaN();  ///< A^2 (1 + 0.2/sqrt n); NaN without a verdict
+  double point = 0;        ///< weibull_anderson_darling_point(alpha)
+  bool valid = false;      ///< A^2 was finite and >= 0 and n > 0 (false: a censored sample, no A^2)
+  bool rejected = false;   ///< A* > point
+};
+
+/// The verdict for A^2 of n strengths at significance alpha (a tabulated one, else
+/// invalid_argument): never throws for a missing A^2 (NaN), which gives valid = false.
+template <std::floating_point T>
+weibull_anderson_darling_verdict weibull_anderson_darling_test(T a2, std::size_t n, double alpha = 0.05) {
+  weibull_anderson_darling_verdict v;
+  v.point = weibull_anderson_darling_point(alpha);
+  if (!std::isfinite(a2) || a2 < T(0) || n == 0) return v;
+  v.a_star = static_cast<double>(anderson_darling_modified(a2, n));
+  v.valid = true;
+  v.rejected = v.a_star > v.point;
+  return v;
 }
 
 /// Kolmogorov–Smirnov D of a complete sample against the fitted Weibull law, with the p-value

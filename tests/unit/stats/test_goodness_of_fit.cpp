@@ -158,8 +158,8 @@ TEST_CASE("Stephens' points of the modified A^2 hold their level for fitted Weib
   // table's own error at finite n (its points are asymptotic; with Stephens' modification the
   // level at n = 50 is 5.36 % and 1.10 %, measured on 400 000 samples of seed (47, 3), 5.41 % on
   // other seeds): 0.5 and 0.2 percentage points, so a wrong point (0.637 or 0.877 for 0.757:
-  // levels near 10.5 % and 2.6 %, from the table's slope) still fails. A missing modification
-  // factor (1.028 at n = 50: levels about 4.7 % and 0.9 %) would pass here; the exact value of
+  // levels 10.6 % and 2.7 % on the same 400 000 samples) still fails. A missing modification
+  // factor (1.028 at n = 50: levels 4.74 % and 0.93 % there) would pass here; the exact value of
   // anderson_darling_modified is checked below.
 #ifdef CRUSH_SANITIZED
   const std::size_t samples = 2000;
@@ -169,11 +169,15 @@ TEST_CASE("Stephens' points of the modified A^2 hold their level for fitted Weib
   auto g = crush::make_stream(47, 3);
   std::vector<double> x(50);
   std::size_t over05 = 0, over01 = 0;
+  const double point05 = cs::weibull_anderson_darling_point(0.05), point01 = cs::weibull_anderson_darling_point(0.01);
   for (std::size_t s = 0; s < samples; ++s) {
     for (double& v : x) v = cs::sample_weibull(g, 3.0, 1.0);
-    const double a = cs::anderson_darling_modified(cs::anderson_darling(x, cs::fit_weibull_mle(x)), x.size());
-    over05 += a > cs::weibull_anderson_darling_point(0.05);
-    over01 += a > cs::weibull_anderson_darling_point(0.01);
+    const double a2 = cs::anderson_darling(x, cs::fit_weibull_mle(x));
+    const double a = cs::anderson_darling_modified(a2, x.size());
+    over05 += a > point05;
+    over01 += a > point01;
+    const auto verdict = cs::weibull_anderson_darling_test(a2, x.size());  // the same verdict, packaged
+    if (verdict.rejected != (a > point05) || verdict.a_star != a) FAIL("verdict differs from A* > point at sample " << s);
   }
   const double nn = static_cast<double>(samples);
   CHECK(std::abs(static_cast<double>(over05) - 0.05 * nn) < 4 * std::sqrt(nn * 0.05 * 0.95) + 0.005 * nn);
@@ -187,4 +191,11 @@ TEST_CASE("Stephens' points of the modified A^2 hold their level for fitted Weib
   CHECK_THROWS_WITH(cs::anderson_darling_modified(1.0, 0), Catch::Contains("got 0"));
   CHECK_THROWS_WITH(cs::anderson_darling_modified(-1.0, 10), Catch::Contains("got -1"));
   CHECK_THROWS_WITH(cs::anderson_darling_modified(std::nan(""), 10), Catch::Contains("got nan"));
+  // No A^2 (a censored sample) or no values: no verdict, no throw; an untabulated level is named.
+  CHECK_FALSE(cs::weibull_anderson_darling_test(std::nan(""), 10).valid);
+  CHECK_FALSE(cs::weibull_anderson_darling_test(1.0, 0).valid);
+  CHECK(std::isnan(cs::weibull_anderson_darling_test(std::nan(""), 10).a_star));
+  CHECK_FALSE(cs::weibull_anderson_darling_test(1.0, 100, 0.01).rejected);  // A* = 1.02 < 1.038
+  CHECK(cs::weibull_anderson_darling_test(1.0, 100, 0.05).rejected);        // A* = 1.02 > 0.757
+  CHECK_THROWS_WITH(cs::weibull_anderson_darling_test(1.0, 100, 0.2), Catch::Contains("got 0.2"));
 }
