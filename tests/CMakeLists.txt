@@ -56,6 +56,26 @@ if(CRUSH_HOST_HAS_AVX2_FMA)
     PROPERTIES LABELS "unit;engine"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+# The same for the AVX-512VL scatter (masked read-modify-write of a sphere's x, y, z).
+set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma -mavx512f -mavx512vl")
+check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512vl\") && __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+  CRUSH_HOST_HAS_AVX512VL)
+unset(CMAKE_REQUIRED_FLAGS)
+if(CRUSH_HOST_HAS_AVX512VL)
+  add_executable(test_engine_avx512 ${CMAKE_CURRENT_SOURCE_DIR}/unit/engine/test_batch.cpp)
+  target_link_libraries(test_engine_avx512 PRIVATE crush::crush Catch2::Catch2WithMain)
+  target_compile_definitions(test_engine_avx512 PRIVATE
+    CRUSH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    CRUSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    $<$<BOOL:${CRUSH_SANITIZED}>:CRUSH_SANITIZED=1>)
+  crush_target_warnings(test_engine_avx512)
+  # -Wno-maybe-uninitialized: GCC 12 warns falsely inside its own AVX-512 intrinsics (as for CRUSH_NATIVE)
+  target_compile_options(test_engine_avx512 PRIVATE -mavx2 -mfma -mavx512f -mavx512vl -Wno-maybe-uninitialized)
+  catch_discover_tests(test_engine_avx512
+    TEST_PREFIX "engine (avx512): "
+    PROPERTIES LABELS "unit;engine"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
 
 # ---- every public header compiles on its own ----------------------------------------------
 # One translation unit per header, each including it twice (include guard check), compiled

@@ -16,7 +16,7 @@
 #include <type_traits>
 #include <vector>
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if (defined(__AVX2__) && defined(__FMA__)) || defined(__AVX512VL__)
 #include <immintrin.h>
 #endif
 
@@ -446,6 +446,30 @@ class yade_cohesive_batch_set {
   template <class Criterion, class Sink>
   void scatter(const typename law::params_type& p, const sphere_view<T>& sv, T dt, const Criterion& crit,
                const force_view<T>& out, Sink& sink, std::size_t s0, std::size_t n, scatter_state& acc) {
+    // The running sums live in registers within the block (through memory, each addition waited
+    // for the previous one's store).
+    std::uint32_t cur = acc.cur;
+    T fi[3] = {acc.f[0], acc.f[1], acc.f[2]}, ti[3] = {acc.t[0], acc.t[1], acc.t[2]};
+    std::size_t k = 0;
+    while (k < n) {
+      std::size_t stop = n;  // the scalar loop's end: the block's, or one group of four
+#if defined(__AVX512VL__)
+      if constexpr (std::is_same_v<T, double>) {
+        k = scatter4(i_.data() + s0, j_.data() + s0, k, n, out.f, out.t, cur, fi, ti);
+        stop = std::min(n, k + 4);  // a group with a flagged bond, or the block's tail
+      }
+#endif
+      for (; k < stop; ++k) scatter1(p, sv, dt, crit, out, sink, s0, k, cur, fi, ti);
+    }
+    acc.cur = cur;
+    std::copy_n(fi, 3, acc.f), std::copy_n(ti, 3, acc.t);
+  }
+
+  // Scatter of bond s0 + k (the scalar path; a flagged bond takes the exact scalar step).
+  template <class Criterion, class Sink>
+  [[gnu::always_inline]] void scatter1(const typename law::params_type& p, const sphere_view<T>& sv, T dt,
+                                       const Criterion& crit, const force_view<T>& out, Sink& sink, std::size_t s0,
+                                       std::size_t k, std::uint32_t& cur, T (&fi)[3], T (&ti)[3]) {
     const std::uint32_t* __restrict bi = i_.data() + s0;
     const std::uint32_t* __restrict bj = j_.data() + s0;
     const T* __restrict flag = col(c_flag);
@@ -460,39 +484,86 @@ class yade_cohesive_batch_set {
     const T* __restrict t2z = col(c_t2z);
     T* __restrict f = out.f;
     T* __restrict tq = out.t;
-    // The running sums live in registers within the block (through memory, each addition waited
-    // for the previous one's store).
-    std::uint32_t cur = acc.cur;
-    T fi[3] = {acc.f[0], acc.f[1], acc.f[2]}, ti[3] = {acc.t[0], acc.t[1], acc.t[2]};
-    for (std::size_t k = 0; k < n; ++k) {
-      if (bi[k] != cur) {
-        add_share(out, cur, fi, ti);
-        fi[0] = fi[1] = fi[2] = ti[0] = ti[1] = ti[2] = T(0);
-        cur = bi[k];
-      }
-      if (flag[k] != T(0)) {  // breaking, opening, sliding or under a criterion without the shortcut
-        const std::size_t b = s0 + k;
-        bond_type c = constants(b);
-        state_type s = state(b);
-        s.normal = vec3<T>(col(c_px)[k], col(c_py)[k], col(c_pz)[k]);  // the history before the kernel
-        s.shear_force = vec3<T>(col(c_fx)[k], col(c_fy)[k], col(c_fz)[k]);
-        const pair_response<T> r =
-            law::step(p, c, s, generic_bond_set<law>::make_kinematics(sv, i_[b], j_[b], d0(b)), dt, crit);
-        store(b, c, s);
-        sink(b, r);
-        continue;
-      }
-      const std::size_t j = 3 * std::size_t{bj[k]};
-      fi[0] += ox[k], fi[1] += oy[k], fi[2] += oz[k];
-      f[j] -= ox[k], f[j + 1] -= oy[k], f[j + 2] -= oz[k];
-      if (tq) {
-        ti[0] += t1x[k], ti[1] += t1y[k], ti[2] += t1z[k];
-        tq[j] += t2x[k], tq[j + 1] += t2y[k], tq[j + 2] += t2z[k];
+    if (bi[k] != cur) {
+      add_share(out, cur, fi, ti);
+      fi[0] = fi[1] = fi[2] = ti[0] = ti[1] = ti[2] = T(0);
+      cur = bi[k];
+    }
+    if (flag[k] != T(0)) {  // breaking, opening, sliding or under a criterion without the shortcut
+      const std::size_t b = s0 + k;
+      bond_type c = constants(b);
+      state_type s = state(b);
+      s.normal = vec3<T>(col(c_px)[k], col(c_py)[k], col(c_pz)[k]);  // the history before the kernel
+      s.shear_force = vec3<T>(col(c_fx)[k], col(c_fy)[k], col(c_fz)[k]);
+      const pair_response<T> r =
+          law::step(p, c, s, generic_bond_set<law>::make_kinematics(sv, i_[b], j_[b], d0(b)), dt, crit);
+      store(b, c, s);
+      sink(b, r);
+      return;
+    }
+    const std::size_t j = 3 * std::size_t{bj[k]};
+    fi[0] += ox[k], fi[1] += oy[k], fi[2] += oz[k];
+    f[j] -= ox[k], f[j + 1] -= oy[k], f[j + 2] -= oz[k];
+    if (tq) {
+      ti[0] += t1x[k], ti[1] += t1y[k], ti[2] += t1z[k];
+      tq[j] += t2x[k], tq[j + 1] += t2y[k], tq[j + 2] += t2z[k];
+    }
+  }
+
+#if defined(__AVX512VL__)
+  // The scatter of four bonds at a time from k (double; tq = nullptr without rotations), while no
+  // bond of a group is flagged: the block's columns are transposed back into rows (x, y, z, 0)
+  // and each sphere's three force or torque components are read, updated and written in one
+  // masked access (the fourth element is neither read nor written, so no fault past the last
+  // sphere). The additions are the scalar path's, in its order, so the sums are the same to the
+  // bit. Returns where it stopped: a group with a flagged bond, or fewer than four bonds left.
+  // (AVX2's masked stores, vmaskmovpd, are slow on AMD cores; AVX-512VL's are not.)
+  std::size_t scatter4(const std::uint32_t* bi, const std::uint32_t* bj, std::size_t k, std::size_t n, double* f,
+                       double* tq, std::uint32_t& cur, double (&fi)[3], double (&ti)[3])
+    requires std::is_same_v<T, double>
+  {
+    const __mmask8 xyz = 0x7;
+    const __m256d zero = _mm256_setzero_pd();
+    // columns x, y, z at k into rows r[0..3] (x, y, z, 0) of bonds k .. k+3
+    auto rows = [&](column cx, std::size_t at, __m256d(&r)[4]) {
+      const __m256d x = _mm256_loadu_pd(col(cx) + at), y = _mm256_loadu_pd(col(column(cx + 1)) + at);
+      const __m256d z = _mm256_loadu_pd(col(column(cx + 2)) + at);
+      const __m256d t0 = _mm256_unpacklo_pd(x, y), t1 = _mm256_unpackhi_pd(x, y);  // x0 y0 x2 y2, x1 y1 x3 y3
+      const __m256d t2 = _mm256_unpacklo_pd(z, zero), t3 = _mm256_unpackhi_pd(z, zero);
+      r[0] = _mm256_permute2f128_pd(t0, t2, 0x20), r[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+      r[2] = _mm256_permute2f128_pd(t0, t2, 0x31), r[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+    };
+    auto add = [&](double* a, __m256d v) {  // a[0..2] += v
+      _mm256_mask_storeu_pd(a, xyz, _mm256_add_pd(_mm256_maskz_loadu_pd(xyz, a), v));
+    };
+    __m256d af = _mm256_setr_pd(fi[0], fi[1], fi[2], 0.0), at = _mm256_setr_pd(ti[0], ti[1], ti[2], 0.0);
+    const double* flag = col(c_flag);
+    for (; k + 4 <= n; k += 4) {
+      if (_mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(flag + k), zero, _CMP_NEQ_UQ)) != 0) break;
+      __m256d o[4], t1[4] = {zero, zero, zero, zero}, t2[4] = {zero, zero, zero, zero};
+      rows(c_ox, k, o);
+      if (tq) rows(c_t1x, k, t1), rows(c_t2x, k, t2);
+      for (std::size_t q = 0; q < 4; ++q) {
+        if (bi[k + q] != cur) {
+          if (cur != none) {
+            add(f + 3 * std::size_t{cur}, af);
+            if (tq) add(tq + 3 * std::size_t{cur}, at);
+          }
+          af = at = zero;
+          cur = bi[k + q];
+        }
+        const std::size_t j = 3 * std::size_t{bj[k + q]};
+        af = _mm256_add_pd(af, o[q]);
+        _mm256_mask_storeu_pd(f + j, xyz, _mm256_sub_pd(_mm256_maskz_loadu_pd(xyz, f + j), o[q]));
+        if (tq) at = _mm256_add_pd(at, t1[q]), add(tq + j, t2[q]);
       }
     }
-    acc.cur = cur;
-    std::copy_n(fi, 3, acc.f), std::copy_n(ti, 3, acc.t);
+    alignas(32) double buf[4];
+    _mm256_store_pd(buf, af), fi[0] = buf[0], fi[1] = buf[1], fi[2] = buf[2];
+    _mm256_store_pd(buf, at), ti[0] = buf[0], ti[1] = buf[1], ti[2] = buf[2];
+    return k;
   }
+#endif
 
   std::vector<std::uint32_t> i_, j_, id_;
   std::vector<T> d0x_, d0y_, d0z_, r1_, r2_, kn_, ks_, an_, as_, unp_, broken_;
