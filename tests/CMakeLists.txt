@@ -33,49 +33,39 @@ foreach(_dir IN LISTS _unit_dirs)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
-# ---- the AVX2 path of the batched bond set --------------------------------------------------
-# crush/solve/yade_cohesive_batch.hpp gathers with AVX2 + FMA intrinsics when the target has them,
-# which a generic build never compiles. Where the compiler takes -mavx2 -mfma and the machine that
-# configures (and so runs) the tests has both, the batch tests are built a second time with them.
+# ---- the intrinsics paths of the batched bond set ------------------------------------------
+# crush/solve/yade_cohesive_batch.hpp gathers with AVX2 + FMA intrinsics and scatters with
+# AVX-512VL ones when the target has them, which a generic build never compiles. Where the
+# compiler takes the flags and the machine that configures (and so runs) the tests has the
+# features, the batch tests are built again with them: test_engine_<name>.
 include(CheckCXXSourceRuns)
-set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma")
-check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
-  CRUSH_HOST_HAS_AVX2_FMA)
-unset(CMAKE_REQUIRED_FLAGS)
-if(CRUSH_HOST_HAS_AVX2_FMA)
-  add_executable(test_engine_avx2 ${CMAKE_CURRENT_SOURCE_DIR}/unit/engine/test_batch.cpp)
-  target_link_libraries(test_engine_avx2 PRIVATE crush::crush Catch2::Catch2WithMain)
-  target_compile_definitions(test_engine_avx2 PRIVATE
+function(crush_batch_test_with name flags features)
+  set(_check "1")
+  foreach(_f IN LISTS features)
+    string(APPEND _check " && __builtin_cpu_supports(\"${_f}\")")
+  endforeach()
+  string(REPLACE ";" " " CMAKE_REQUIRED_FLAGS "${flags}")
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return (${_check}) ? 0 : 1; }" CRUSH_HOST_HAS_${name})
+  if(NOT CRUSH_HOST_HAS_${name})
+    return()
+  endif()
+  set(_exe test_engine_${name})
+  add_executable(${_exe} ${CMAKE_CURRENT_SOURCE_DIR}/unit/engine/test_batch.cpp)
+  target_link_libraries(${_exe} PRIVATE crush::crush Catch2::Catch2WithMain)
+  target_compile_definitions(${_exe} PRIVATE
     CRUSH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     CRUSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     $<$<BOOL:${CRUSH_SANITIZED}>:CRUSH_SANITIZED=1>)
-  crush_target_warnings(test_engine_avx2)
-  target_compile_options(test_engine_avx2 PRIVATE -mavx2 -mfma)
-  catch_discover_tests(test_engine_avx2
-    TEST_PREFIX "engine (avx2): "
+  crush_target_warnings(${_exe})
+  # GCC 12 warns falsely (maybe-uninitialized) inside its own AVX-512 intrinsics (as for CRUSH_NATIVE)
+  target_compile_options(${_exe} PRIVATE ${flags} $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  catch_discover_tests(${_exe}
+    TEST_PREFIX "engine (${name}): "
     PROPERTIES LABELS "unit;engine"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-endif()
-# The same for the AVX-512VL scatter (masked read-modify-write of a sphere's x, y, z).
-set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma -mavx512f -mavx512vl")
-check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512vl\") && __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
-  CRUSH_HOST_HAS_AVX512VL)
-unset(CMAKE_REQUIRED_FLAGS)
-if(CRUSH_HOST_HAS_AVX512VL)
-  add_executable(test_engine_avx512 ${CMAKE_CURRENT_SOURCE_DIR}/unit/engine/test_batch.cpp)
-  target_link_libraries(test_engine_avx512 PRIVATE crush::crush Catch2::Catch2WithMain)
-  target_compile_definitions(test_engine_avx512 PRIVATE
-    CRUSH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    CRUSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    $<$<BOOL:${CRUSH_SANITIZED}>:CRUSH_SANITIZED=1>)
-  crush_target_warnings(test_engine_avx512)
-  # -Wno-maybe-uninitialized: GCC 12 warns falsely inside its own AVX-512 intrinsics (as for CRUSH_NATIVE)
-  target_compile_options(test_engine_avx512 PRIVATE -mavx2 -mfma -mavx512f -mavx512vl -Wno-maybe-uninitialized)
-  catch_discover_tests(test_engine_avx512
-    TEST_PREFIX "engine (avx512): "
-    PROPERTIES LABELS "unit;engine"
-    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-endif()
+endfunction()
+crush_batch_test_with(avx2 "-mavx2;-mfma" "avx2;fma")
+crush_batch_test_with(avx512 "-mavx2;-mfma;-mavx512f;-mavx512vl" "avx2;fma;avx512f;avx512vl")
 
 # ---- every public header compiles on its own ----------------------------------------------
 # One translation unit per header, each including it twice (include guard check), compiled

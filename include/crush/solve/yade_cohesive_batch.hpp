@@ -67,6 +67,11 @@ class yade_cohesive_batch_set {
   /// Replaces bond b's constants and history.
   void set(std::size_t b, const bond_type& c, const state_type& s) noexcept { store(b, c, s); }
 
+  /// Whether step_all may scatter four bonds at a time with AVX-512VL (double, where compiled in;
+  /// on by default). Off forces the scalar scatter, the vector one's reference: the two give the
+  /// same forces to the bit (tests/unit/engine/test_batch.cpp).
+  void set_vector_scatter(bool on) noexcept { vector_scatter_ = on; }
+
   /// Reserves room for n bonds.
   void reserve(std::size_t n) {
     for (auto* v : {&i_, &j_, &id_}) v->reserve(n);
@@ -455,8 +460,10 @@ class yade_cohesive_batch_set {
       std::size_t stop = n;  // the scalar loop's end: the block's, or one group of four
 #if defined(__AVX512VL__)
       if constexpr (std::is_same_v<T, double>) {
-        k = scatter4(i_.data() + s0, j_.data() + s0, k, n, out.f, out.t, cur, fi, ti);
-        stop = std::min(n, k + 4);  // a group with a flagged bond, or the block's tail
+        if (vector_scatter_) {
+          k = scatter4(i_.data() + s0, j_.data() + s0, k, n, out.f, out.t, cur, fi, ti);
+          stop = std::min(n, k + 4);  // a group with a flagged bond, or the block's tail
+        }
       }
 #endif
       for (; k < stop; ++k) scatter1(p, sv, dt, crit, out, sink, s0, k, cur, fi, ti);
@@ -517,7 +524,8 @@ class yade_cohesive_batch_set {
   // masked access (the fourth element is neither read nor written, so no fault past the last
   // sphere). The additions are the scalar path's, in its order, so the sums are the same to the
   // bit. Returns where it stopped: a group with a flagged bond, or fewer than four bonds left.
-  // (AVX2's masked stores, vmaskmovpd, are slow on AMD cores; AVX-512VL's are not.)
+  // (AVX2's masked store, vmaskmovpd, is slow on AMD cores, so AVX2 alone keeps the scalar
+  // scatter. The gain was measured on AMD Zen 5 only: docs/performance.md.)
   std::size_t scatter4(const std::uint32_t* bi, const std::uint32_t* bj, std::size_t k, std::size_t n, double* f,
                        double* tq, std::uint32_t& cur, double (&fi)[3], double (&ti)[3])
     requires std::is_same_v<T, double>
@@ -525,9 +533,9 @@ class yade_cohesive_batch_set {
     const __mmask8 xyz = 0x7;
     const __m256d zero = _mm256_setzero_pd();
     // columns x, y, z at k into rows r[0..3] (x, y, z, 0) of bonds k .. k+3
-    auto rows = [&](column cx, std::size_t at, __m256d(&r)[4]) {
-      const __m256d x = _mm256_loadu_pd(col(cx) + at), y = _mm256_loadu_pd(col(column(cx + 1)) + at);
-      const __m256d z = _mm256_loadu_pd(col(column(cx + 2)) + at);
+    auto rows = [&](column cx, std::size_t pos, __m256d(&r)[4]) {
+      const __m256d x = _mm256_loadu_pd(col(cx) + pos), y = _mm256_loadu_pd(col(column(cx + 1)) + pos);
+      const __m256d z = _mm256_loadu_pd(col(column(cx + 2)) + pos);
       const __m256d t0 = _mm256_unpacklo_pd(x, y), t1 = _mm256_unpackhi_pd(x, y);  // x0 y0 x2 y2, x1 y1 x3 y3
       const __m256d t2 = _mm256_unpacklo_pd(z, zero), t3 = _mm256_unpackhi_pd(z, zero);
       r[0] = _mm256_permute2f128_pd(t0, t2, 0x20), r[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
@@ -570,6 +578,7 @@ class yade_cohesive_batch_set {
   std::vector<T> nx_, ny_, nz_, fx_, fy_, fz_;
   std::vector<T> kr_, ktw_;  // moments only (empty work otherwise)
   std::vector<T> scratch_;  // the block columns
+  bool vector_scatter_ = true;  // see set_vector_scatter
 };
 
 namespace detail {
