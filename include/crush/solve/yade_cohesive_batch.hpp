@@ -524,8 +524,9 @@ class yade_cohesive_batch_set {
   // masked access (the fourth element is neither read nor written, so no fault past the last
   // sphere). The additions are the scalar path's, in its order, so the sums are the same to the
   // bit. Returns where it stopped: a group with a flagged bond, or fewer than four bonds left.
-  // (AVX2's masked store, vmaskmovpd, is slow on AMD cores, so AVX2 alone keeps the scalar
-  // scatter. The gain was measured on AMD Zen 5 only: docs/performance.md.)
+  // (AVX2 alone keeps the scalar scatter: its masked store, vmaskmovpd, is reported slow on AMD
+  // cores, e.g. Agner Fog's instruction tables; not measured here. The gain was measured on AMD
+  // Zen 5 only: docs/performance.md.)
   std::size_t scatter4(const std::uint32_t* bi, const std::uint32_t* bj, std::size_t k, std::size_t n, double* f,
                        double* tq, std::uint32_t& cur, double (&fi)[3], double (&ti)[3])
     requires std::is_same_v<T, double>
