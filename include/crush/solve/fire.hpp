@@ -132,7 +132,7 @@ struct fire_relaxation {
     // step by the whole motion since), as an implicit solver's return mapping does.
     committed_scenes<Scene>* c = nullptr;
     if (committed) {
-      scene.update_neighbors();  // a clean candidate list, or every trial copied from base rebuilds it
+      scene.update_neighbors();  // a clean candidate list in the committed state
       c = &committed_from(scene);
       theta_base_.assign(Scene::features.rotations ? 3 * n : 0, 0.0);
     }
@@ -251,8 +251,12 @@ struct fire_relaxation {
 
   // The state of the last equilibrium `base`, moved to the current positions and orientations
   // of `scene` in one pseudo step of length dt0, gives the forces (into `trial`, then `scene`).
+  // The candidate list of unbonded contacts is made valid in `base` (update_neighbors_for), not
+  // in the trial: a trial's rebuild would be lost with the next copy, and once the spheres have
+  // moved half the skin from the last equilibrium every later evaluation would rebuild it again.
   template <class Scene>
-  void evaluate_from(const Scene& base, Scene& trial, Scene& scene, typename Scene::value_type dt0) {
+  void evaluate_from(Scene& base, Scene& trial, Scene& scene, typename Scene::value_type dt0) {
+    base.update_neighbors_for(scene.particles().u);
     trial = base;
     auto& tp = trial.particles();
     auto& p = scene.particles();
@@ -267,8 +271,7 @@ struct fire_relaxation {
         for (int k = 0; k < 3; ++k)
           tp.w[s][k] = static_cast<typename Scene::value_type>(theta_base_[3 * s + static_cast<std::size_t>(k)]) / dt0;
     if constexpr (Scene::particles_type::has_orientations) tp.q = p.q;
-    trial.update_neighbors();
-    trial.compute_forces(dt0);
+    trial.compute_forces(dt0);  // its candidate list is valid at these positions (above)
     p.f = tp.f;
     if constexpr (Scene::features.rotations) p.torque = tp.torque;
   }

@@ -5,6 +5,7 @@
 #include <crush/core/error.hpp>
 #include <crush/core/vec3.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <concepts>
 
@@ -22,21 +23,33 @@ inline void rotate_orientations(P& p, T dt) {
     T* __restrict q = p.q[0].coeffs().data();  // x, y, z, w per sphere
     const T* __restrict w = p.w[0].data();
     bool large = false;
-    for (std::size_t s = 0; s < n; ++s) {
-      const T wx = w[3 * s] * dt, wy = w[3 * s + 1] * dt, wz = w[3 * s + 2] * dt;
-      const T a2 = wx * wx + wy * wy + wz * wz;
-      large = large | (a2 > T(1e-4));
-      const T c = T(1) - a2 * (T(1) / T(8) - a2 * (T(1) / T(384)));
-      const T k = T(0.5) - a2 * (T(1) / T(48) - a2 * (T(1) / T(3840)));
-      const T rx = k * wx, ry = k * wy, rz = k * wz;  // vector part of Q
-      const T x = q[4 * s], y = q[4 * s + 1], z = q[4 * s + 2], qw = q[4 * s + 3];
-      // Hamilton product Q q
-      const T nw = c * qw - rx * x - ry * y - rz * z;
-      const T nx = c * x + rx * qw + ry * z - rz * y;
-      const T ny = c * y - rx * z + ry * qw + rz * x;
-      const T nz = c * z + rx * y - ry * x + rz * qw;
-      const T inv = T(1) / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
-      q[4 * s] = nx * inv, q[4 * s + 1] = ny * inv, q[4 * s + 2] = nz * inv, q[4 * s + 3] = nw * inv;
+    // In chunks: the products first, then their norms' inverses in a loop of their own, which
+    // vectorises (one loop with both leaves a scalar square root and division per sphere, the
+    // loop's critical path); the same operations on every sphere, so the same values.
+    constexpr std::size_t chunk = 64;
+    T nq[4 * chunk], inv[chunk];
+    for (std::size_t s0 = 0; s0 < n; s0 += chunk) {
+      const std::size_t m = std::min(chunk, n - s0);
+      for (std::size_t t = 0; t < m; ++t) {
+        const std::size_t s = s0 + t;
+        const T wx = w[3 * s] * dt, wy = w[3 * s + 1] * dt, wz = w[3 * s + 2] * dt;
+        const T a2 = wx * wx + wy * wy + wz * wz;
+        large = large | (a2 > T(1e-4));
+        const T c = T(1) - a2 * (T(1) / T(8) - a2 * (T(1) / T(384)));
+        const T k = T(0.5) - a2 * (T(1) / T(48) - a2 * (T(1) / T(3840)));
+        const T rx = k * wx, ry = k * wy, rz = k * wz;  // vector part of Q
+        const T x = q[4 * s], y = q[4 * s + 1], z = q[4 * s + 2], qw = q[4 * s + 3];
+        // Hamilton product Q q
+        const T nw = c * qw - rx * x - ry * y - rz * z;
+        const T nx = c * x + rx * qw + ry * z - rz * y;
+        const T ny = c * y - rx * z + ry * qw + rz * x;
+        const T nz = c * z + rx * y - ry * x + rz * qw;
+        nq[4 * t] = nx, nq[4 * t + 1] = ny, nq[4 * t + 2] = nz, nq[4 * t + 3] = nw;
+        inv[t] = nw * nw + nx * nx + ny * ny + nz * nz;
+      }
+      for (std::size_t t = 0; t < m; ++t) inv[t] = T(1) / std::sqrt(inv[t]);
+      for (std::size_t t = 0; t < m; ++t)
+        for (std::size_t c = 0; c < 4; ++c) q[4 * (s0 + t) + c] = nq[4 * t + c] * inv[t];
     }
     if (large) {  // a sphere spun by more than 1e-2 rad this step (rare): make it exact
       for (std::size_t s = 0; s < n; ++s) {

@@ -154,7 +154,7 @@ class scene {
     init_particles(grain);
     init_bonds(grain, strengths);
     init_platens();
-    if constexpr (Features.unbonded_contacts) rebuild_contacts();
+    if constexpr (Features.unbonded_contacts) rebuild_contacts(p_.u, false);
   }
 
   // ---- state --------------------------------------------------------------------------------
@@ -364,7 +364,25 @@ class scene {
   /// since the last build (or a bond was removed). Called by the solvers once per step.
   void update_neighbors() {
     if constexpr (Features.unbonded_contacts) {
-      if (contacts_dirty_ || max_squared_displacement_since_build() > T(0.25) * skin_ * skin_) rebuild_contacts();
+      if (contacts_dirty_ || max_squared_displacement_since_build(p_.u) > T(0.25) * skin_ * skin_)
+        rebuild_contacts(p_.u, false);
+    }
+  }
+
+  /// Makes the candidate list valid for the displacements `u` (one per sphere) instead of the
+  /// scene's own: rebuilds it if a sphere of `u` is more than half the skin from the last build
+  /// (or a bond was removed). For a solver that evaluates copies of this scene moved to `u`, as
+  /// FIRE's committed history does: a copy then finds its list valid and does not rebuild it, and
+  /// this scene keeps the list for the next copy. The contacts touching in this scene's state stay
+  /// listed even where `u` parts them, so a copy sees the same contact histories as a copy that
+  /// rebuilt its own list from this scene's.
+  void update_neighbors_for(const std::vector<vec3<T>>& u) {
+    if constexpr (Features.unbonded_contacts) {
+      if (u.size() != p_.size())
+        throw invalid_argument(detail::cat("scene::update_neighbors_for: ", u.size(), " displacements for ",
+                                           p_.size(), " spheres"));
+      if (contacts_dirty_ || max_squared_displacement_since_build(u) > T(0.25) * skin_ * skin_)
+        rebuild_contacts(u, true);
     }
   }
 
@@ -507,13 +525,15 @@ class scene {
 
   // ---- unbonded contacts (Verlet list of candidate pairs) ------------------------------------
 
-  T max_squared_displacement_since_build() const noexcept {
+  T max_squared_displacement_since_build(const std::vector<vec3<T>>& u) const noexcept {
     T m2 = T(0);
-    for (std::size_t s = 0; s < p_.size(); ++s) m2 = std::max(m2, (p_.u[s] - u_at_build_[s]).squaredNorm());
+    for (std::size_t s = 0; s < p_.size(); ++s) m2 = std::max(m2, (u[s] - u_at_build_[s]).squaredNorm());
     return m2;
   }
 
-  void rebuild_contacts() {
+  // The candidate list for the spheres displaced by u; keep_touching also keeps the pairs in
+  // contact now that u would part (update_neighbors_for).
+  void rebuild_contacts(const std::vector<vec3<T>>& u, bool keep_touching) {
     // Candidate pairs: within r1 + r2 + skin, not joined by an active bond.
     std::vector<std::uint64_t> bonded;
     bonded.reserve(bonds_.size());
@@ -522,25 +542,31 @@ class scene {
     std::sort(bonded.begin(), bonded.end());
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
     std::vector<vec3<T>> x(p_.size());
-    for (std::size_t s = 0; s < p_.size(); ++s) x[s] = p_.position(s);
+    for (std::size_t s = 0; s < p_.size(); ++s) x[s] = p_.x0[s] + u[s];
     find_close_pairs(x, p_.radius, skin_, pairs);
     std::vector<std::uint32_t> ni, nj;
     std::vector<typename Contact::contact_type> nc;
     std::vector<typename Contact::state_type> ns;
     std::vector<std::uint8_t> nactive;
     ni.reserve(pairs.size());
+    auto keep_old = [&](std::size_t o) {  // an old candidate in contact, listed again as it is
+      ni.push_back(ci_[o]), nj.push_back(cj_[o]);
+      nc.push_back(contacts_[o]), ns.push_back(cstate_[o]), nactive.push_back(cactive_[o]);
+    };
     std::size_t old = 0;
     for (const auto& [i, j] : pairs) {
       const std::uint64_t key = (std::uint64_t{i} << 32) | j;
       if (std::binary_search(bonded.begin(), bonded.end(), key)) continue;
       // Keep the history of a pair that was already a candidate (both lists are sorted).
-      while (old < ci_.size() && ((std::uint64_t{ci_[old]} << 32) | cj_[old]) < key) ++old;
+      for (; old < ci_.size() && ((std::uint64_t{ci_[old]} << 32) | cj_[old]) < key; ++old)
+        if (keep_touching && cactive_[old]) keep_old(old);
       ni.push_back(i);
       nj.push_back(j);
       if (old < ci_.size() && ci_[old] == i && cj_[old] == j) {
         nc.push_back(contacts_[old]);
         ns.push_back(cstate_[old]);
         nactive.push_back(cactive_[old]);
+        ++old;  // taken: not kept a second time below
       } else {
         nc.push_back(Contact::make_contact(params_.spheres, p_.radius[i], params_.spheres,
                                               p_.radius[j], params_.contact));
@@ -548,12 +574,15 @@ class scene {
         nactive.push_back(0);
       }
     }
+    if (keep_touching)
+      for (; old < ci_.size(); ++old)
+        if (cactive_[old]) keep_old(old);
     ci_ = std::move(ni);
     cj_ = std::move(nj);
     contacts_ = std::move(nc);
     cstate_ = std::move(ns);
     cactive_ = std::move(nactive);
-    u_at_build_ = p_.u;
+    u_at_build_ = u;
     contacts_dirty_ = false;
   }
 
