@@ -9,7 +9,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <random>
 
 using namespace crush;
 
@@ -156,4 +158,40 @@ TEST_CASE("a spinning bonded pair with moment springs conserves energy (their en
   CHECK(most_stored > 0.3);  // the springs held a large share of the energy at some time: not vacuous
   INFO("worst relative energy error " << worst << ", largest stored share " << most_stored);
   CHECK(worst < 2.5e-3);
+}
+
+TEST_CASE("orientations advance by the exact rotation of w dt, sphere by sphere, across chunks",
+          "[engine][integrator][rotation]") {
+  // rotate_orientations works in chunks of 64 spheres (so that its arithmetic vectorises) and uses
+  // the series of Q(|w| dt) below 1e-2 rad, the exact rotation above. Every sphere must get its
+  // own rotation: q_new = Q(|w| dt, w / |w|) q_old, normalised. Tolerance: the series is exact to
+  // < 1e-17 (its first omitted term), each component is four products summed and normalised
+  // (a few eps), the reference (Eigen's AngleAxis and product) as many: 16 eps = 3.6e-15 is
+  // several times the rounding of both and far below the error of a wrong rotation (> 1e-9 here).
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss;
+  for (const std::size_t n : {std::size_t{1}, std::size_t{63}, std::size_t{64}, std::size_t{65},
+                              std::size_t{130}, std::size_t{500}}) {
+    particle_state<double, true, true> p;
+    p.x0.assign(n, vec3<double>::Zero());
+    p.w.resize(n);
+    p.q.resize(n);
+    const double dt = 1e-6;
+    for (std::size_t s = 0; s < n; ++s) {
+      // |w| dt from 1e-9 to about 3e-2 rad: mostly the series, one in 7 the exact branch.
+      const double scale = s % 7 == 3 ? 2e4 : std::pow(10.0, -3.0 + static_cast<double>(s % 5));
+      p.w[s] = vec3<double>(gauss(rng), gauss(rng), gauss(rng)) * scale;
+      p.q[s] = Eigen::Quaterniond(gauss(rng), gauss(rng), gauss(rng), gauss(rng)).normalized();
+    }
+    const auto before = p.q;
+    detail::rotate_orientations(p, dt);
+    for (std::size_t s = 0; s < n; ++s) {
+      const double a = p.w[s].norm() * dt;
+      const Eigen::Quaterniond expect =
+          (Eigen::Quaterniond(Eigen::AngleAxisd(a, p.w[s] / p.w[s].norm())) * before[s]).normalized();
+      INFO("n " << n << ", sphere " << s << ", |w| dt " << a);
+      // q and -q are the same rotation; the update keeps the sign (Q is near the identity).
+      CHECK((p.q[s].coeffs() - expect.coeffs()).cwiseAbs().maxCoeff() < 16 * std::numeric_limits<double>::epsilon());
+    }
+  }
 }
