@@ -24,11 +24,12 @@ inline void rotate_orientations(P& p, T dt) {
     const T* __restrict w = p.w[0].data();
     bool large = false;
     // In chunks, with the components copied out to arrays of their own first, so that the
-    // arithmetic runs on contiguous data and vectorises (on the interleaved x, y, z, w it stays
-    // scalar, with a scalar square root and division per sphere on its critical path): 3.2x
-    // faster with AVX-512 (500 spheres: 1.3 against 4.2 us). The same operations on every sphere:
-    // in a generic x86-64 build the same values to the bit; where FMA is enabled the compiler may
-    // contract the vector loop's products differently from the scalar one's (a rounding change).
+    // arithmetic runs on contiguous data and vectorises (given -fno-math-errno, as crush's own
+    // targets are built). On the interleaved x, y, z, w it stays scalar, with a square root and a
+    // division per sphere on its critical path: with AVX-512, 500 spheres take 1.3 us instead of
+    // 4.2 us. The same operations on every sphere: in a generic x86-64 build the same values to
+    // the bit; where FMA is enabled the compiler may contract the vector loop's products
+    // differently from the scalar one's (a rounding change).
     constexpr std::size_t chunk = 64;
     T ax[chunk], ay[chunk], az[chunk], qx[chunk], qy[chunk], qz[chunk], qs[chunk];
     for (std::size_t s0 = 0; s0 < n; s0 += chunk) {

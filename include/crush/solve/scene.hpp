@@ -373,9 +373,10 @@ class scene {
   /// scene's own: rebuilds it if a sphere of `u` is more than half the skin from the last build
   /// (or a bond was removed). For a solver that evaluates copies of this scene moved to `u`, as
   /// FIRE's committed history does: a copy then finds its list valid and does not rebuild it, and
-  /// this scene keeps the list for the next copy. The contacts touching in this scene's state stay
-  /// listed even where `u` parts them, so a copy sees the same contact histories as a copy that
-  /// rebuilt its own list from this scene's.
+  /// this scene keeps the list for the next copy. The contacts touching in this scene's state (at
+  /// its last compute_forces) stay listed even where `u` parts them, so a copy sees the same
+  /// contact histories as a copy that rebuilt its own list from this scene's. The merge relies on
+  /// bonds never being added: a kept contact cannot have become bonded.
   void update_neighbors_for(const std::vector<vec3<T>>& u) {
     if constexpr (Features.unbonded_contacts) {
       if (u.size() != p_.size())

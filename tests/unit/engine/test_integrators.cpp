@@ -163,24 +163,33 @@ TEST_CASE("a spinning bonded pair with moment springs conserves energy (their en
 TEST_CASE("orientations advance by the exact rotation of w dt, sphere by sphere, across chunks",
           "[engine][integrator][rotation]") {
   // rotate_orientations works in chunks of 64 spheres (so that its arithmetic vectorises) and uses
-  // the series of Q(|w| dt) below 1e-2 rad, the exact rotation above. Every sphere must get its
-  // own rotation: q_new = Q(|w| dt, w / |w|) q_old, normalised. Tolerance: the series is exact to
-  // < 1e-17 (its first omitted term), each component is four products summed and normalised
-  // (a few eps), the reference (Eigen's AngleAxis and product) as many: 16 eps = 3.6e-15 is
-  // several times the rounding of both and far below the error of a wrong rotation (> 1e-9 here).
+  // the series of Q(|w| dt) up to 1e-2 rad, the exact rotation above. Every sphere must get its
+  // own rotation: q_new = Q(|w| dt, w / |w|) q_old, normalised.
+  // Tolerance, 16 eps = 3.6e-15 on every component. Series path: the series is exact to < 1e-17
+  // (its first omitted term), each component is four products summed and normalised (a few eps),
+  // the reference (Eigen's AngleAxis and product) as many. Exact path (|w| dt = 0.1 to 0.3 here,
+  // where the series alone is off by 4e3 eps and more): three quaternion products and two
+  // normalisations, about as many roundings again. Measured: at most 1.5 eps (series) and 1.0 eps
+  // (exact). Failures this catches: a sphere given another's w (off by more than 1e-9), the
+  // exact branch skipped (119 failures) or its flag lost between chunks (11 failures).
   std::mt19937_64 rng(11);
   std::normal_distribution<double> gauss;
-  for (const std::size_t n : {std::size_t{1}, std::size_t{63}, std::size_t{64}, std::size_t{65},
-                              std::size_t{130}, std::size_t{500}}) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  // {n, spheres spun beyond the series: every 7th (7) or only sphere 5 (0)}
+  for (const auto& [n, every] : std::vector<std::pair<std::size_t, std::size_t>>{
+           {1, 7}, {63, 7}, {64, 7}, {65, 7}, {130, 7}, {500, 7}, {130, 0}, {500, 0}}) {
     particle_state<double, true, true> p;
     p.x0.assign(n, vec3<double>::Zero());
     p.w.resize(n);
     p.q.resize(n);
     const double dt = 1e-6;
+    auto big = [&](std::size_t s) { return every ? s % every == 3 : s == 5; };
     for (std::size_t s = 0; s < n; ++s) {
-      // |w| dt from 1e-9 to about 3e-2 rad: mostly the series, one in 7 the exact branch.
-      const double scale = s % 7 == 3 ? 2e4 : std::pow(10.0, -3.0 + static_cast<double>(s % 5));
-      p.w[s] = vec3<double>(gauss(rng), gauss(rng), gauss(rng)) * scale;
+      const vec3<double> axis = vec3<double>(gauss(rng), gauss(rng), gauss(rng)).normalized();
+      // |w| dt from 1e-9 to 1e-5 rad on the series path; 0.1 to 0.3 rad on the exact one.
+      const double a = big(s) ? 0.1 + 0.2 * static_cast<double>(rng() % 1000) / 1000.0
+                               : std::pow(10.0, -9.0 + static_cast<double>(s % 5));
+      p.w[s] = axis * (a / dt);
       p.q[s] = Eigen::Quaterniond(gauss(rng), gauss(rng), gauss(rng), gauss(rng)).normalized();
     }
     const auto before = p.q;
@@ -189,9 +198,10 @@ TEST_CASE("orientations advance by the exact rotation of w dt, sphere by sphere,
       const double a = p.w[s].norm() * dt;
       const Eigen::Quaterniond expect =
           (Eigen::Quaterniond(Eigen::AngleAxisd(a, p.w[s] / p.w[s].norm())) * before[s]).normalized();
-      INFO("n " << n << ", sphere " << s << ", |w| dt " << a);
       // q and -q are the same rotation; the update keeps the sign (Q is near the identity).
-      CHECK((p.q[s].coeffs() - expect.coeffs()).cwiseAbs().maxCoeff() < 16 * std::numeric_limits<double>::epsilon());
+      const double err = (p.q[s].coeffs() - expect.coeffs()).cwiseAbs().maxCoeff();
+      INFO("n " << n << ", sphere " << s << ", |w| dt " << a << ", error " << err / eps << " eps");
+      CHECK(err < 16 * eps);
     }
   }
 }

@@ -206,44 +206,54 @@ TEST_CASE("update_neighbors_for: a copy moved to u sees what a rebuild of its ow
   // (update_neighbors_for) so that the copies do not rebuild it each time. The two ways must give
   // the same forces to the bit, also for a contact that one trial parts beyond the skin and a
   // later trial closes again: it keeps the equilibrium's shear history, as a rebuild from the
-  // equilibrium's own list keeps it (without keep-touching it would restart with none).
+  // equilibrium's own list keeps it (without keep-touching it would restart with none). Two
+  // layouts: the kept pair sorts before the trial's new pair (merged inside the list) and after
+  // it (merged at the tail).
   const double r = 3e-5, dt = 1e-8;
   using S = scene<double, yade_features, yade_cohesive<double>, unbreakable>;
-  agglomerate<double> g;  // no bonds: 0 and 1 overlap by 0.1 um, 2 is 2 r away from 0 (skin 0.3 r)
-  g.centres = {vec3<double>(0, 0, 0), vec3<double>(2 * r - 1e-7, 0, 0), vec3<double>(0, 4 * r, 0)};
-  g.radii = {r, r, r};
-  S base(g, bond_strengths<double>{}, {});
-  base.set_top_platen(1.0);  // far away: no platen contact
-  base.set_bottom_platen(-1.0);
-  base.particles().v[1] = vec3<double>(0, 1e-3, 0);  // slide 1 on 0: a shear history
-  for (int k = 0; k < 5; ++k) base.compute_forces(dt);
-  REQUIRE(base.contacts_active() == 1);
-  REQUIRE(base.particles().f[1].y() != 0.0);
+  // Spheres a and b overlap by 0.1 um (b slides on a: a shear history); c is 2 r from a (skin
+  // 0.3 r). The trial parts a and b (3 r apart, beyond 2 r + skin) and brings c into touch with a:
+  // both lists are rebuilt. Then a trial back at the start: a and b touch again.
+  auto check = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    agglomerate<double> g;  // no bonds
+    g.centres.resize(3);
+    g.centres[a] = vec3<double>::Zero();
+    g.centres[b] = vec3<double>(2 * r - 1e-7, 0, 0);
+    g.centres[c] = vec3<double>(0, 4 * r, 0);
+    g.radii = {r, r, r};
+    S base(g, bond_strengths<double>{}, {});
+    base.set_top_platen(1.0);  // far away: no platen contact
+    base.set_bottom_platen(-1.0);
+    base.particles().v[b] = vec3<double>(0, 1e-3, 0);
+    for (int k = 0; k < 5; ++k) base.compute_forces(dt);
+    REQUIRE(base.contacts_active() == 1);
+    REQUIRE(base.particles().f[b].y() != 0.0);  // the shear spring is loaded
 
-  S listed = base;  // the equilibrium whose list update_neighbors_for keeps valid
-  auto same_forces = [&](const std::vector<vec3<double>>& u) {
-    S a = base;  // the trial rebuilds its own list from the equilibrium's
-    a.particles().u = u;
-    a.update_neighbors();
-    a.compute_forces(dt);
-    listed.update_neighbors_for(u);
-    S b = listed;
-    b.particles().u = u;
-    b.compute_forces(dt);  // no update: the list must already be valid at u
-    for (std::size_t s = 0; s < 3; ++s) {
-      INFO("sphere " << s);
-      CHECK(a.particles().f[s] == b.particles().f[s]);
-      CHECK(a.particles().torque[s] == b.particles().torque[s]);
-    }
-    CHECK(a.contacts_active() == b.contacts_active());
-    return a.contacts_active();
+    S listed = base;  // the equilibrium whose list update_neighbors_for keeps valid
+    auto same_forces = [&](const std::vector<vec3<double>>& u) {
+      S x = base;  // the trial rebuilds its own list from the equilibrium's
+      x.particles().u = u;
+      x.update_neighbors();
+      x.compute_forces(dt);
+      listed.update_neighbors_for(u);
+      S y = listed;
+      y.particles().u = u;
+      y.compute_forces(dt);  // no update: the list must already be valid at u
+      for (std::size_t s = 0; s < 3; ++s) {
+        INFO("sphere " << s);
+        CHECK(x.particles().f[s] == y.particles().f[s]);
+        CHECK(x.particles().torque[s] == y.particles().torque[s]);
+      }
+      CHECK(x.contacts_active() == y.contacts_active());
+      return x.contacts_active();
+    };
+    std::vector<vec3<double>> parted(3, vec3<double>::Zero());
+    parted[b] = vec3<double>(r, 0, 0);
+    parted[c] = vec3<double>(0, -2 * r - 5e-8, 0);
+    CHECK(same_forces(parted) == 1);
+    CHECK(same_forces(std::vector<vec3<double>>(3, vec3<double>::Zero())) == 1);
+    CHECK_THROWS_AS(listed.update_neighbors_for(std::vector<vec3<double>>(2)), invalid_argument);
   };
-  // Trial 1 parts 0 and 1 (3 r apart, beyond 2 r + skin) and brings 2 into touch with 0: both
-  // lists are rebuilt.
-  const std::vector<vec3<double>> parted = {vec3<double>::Zero(), vec3<double>(r, 0, 0),
-                                            vec3<double>(0, -2 * r - 5e-8, 0)};
-  CHECK(same_forces(parted) == 1);
-  // Trial 2 is back at the equilibrium's positions: 0 and 1 touch again with their history.
-  CHECK(same_forces(std::vector<vec3<double>>(3, vec3<double>::Zero())) == 1);
-  CHECK_THROWS_AS(listed.update_neighbors_for(std::vector<vec3<double>>(2)), invalid_argument);
+  SECTION("the kept pair (0, 1) before the new pair (0, 2)") { check(0, 1, 2); }
+  SECTION("the kept pair (1, 2) after the new pair (0, 1)") { check(1, 2, 0); }
 }
