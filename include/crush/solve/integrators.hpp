@@ -5,7 +5,6 @@
 #include <crush/core/error.hpp>
 #include <crush/core/vec3.hpp>
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 
@@ -22,44 +21,28 @@ inline void rotate_orientations(P& p, T dt) {
     const std::size_t n = p.size();
     T* __restrict q = p.q[0].coeffs().data();  // x, y, z, w per sphere
     const T* __restrict w = p.w[0].data();
-    bool large = false;
-    // In chunks, with the components copied out to arrays of their own first, so that the
-    // arithmetic runs on contiguous data and vectorises (given -fno-math-errno, as crush's own
-    // targets are built). On the interleaved x, y, z, w it stays scalar, with a square root and a
-    // division per sphere on its critical path: with AVX-512, 500 spheres take 1.3 us instead of
-    // 4.2 us. The same operations on every sphere: in a generic x86-64 build the same values to
-    // the bit; where FMA is enabled the compiler may contract the vector loop's products
-    // differently from the scalar one's (a rounding change).
-    constexpr std::size_t chunk = 64;
-    T ax[chunk], ay[chunk], az[chunk], qx[chunk], qy[chunk], qz[chunk], qs[chunk];
-    for (std::size_t s0 = 0; s0 < n; s0 += chunk) {
-      const std::size_t m = std::min(chunk, n - s0);
-      const T* ws = w + 3 * s0;
-      T* qc = q + 4 * s0;
-      for (std::size_t t = 0; t < m; ++t) {
-        ax[t] = ws[3 * t] * dt, ay[t] = ws[3 * t + 1] * dt, az[t] = ws[3 * t + 2] * dt;
-        qx[t] = qc[4 * t], qy[t] = qc[4 * t + 1], qz[t] = qc[4 * t + 2], qs[t] = qc[4 * t + 3];
-      }
-      int big = 0;
-      for (std::size_t t = 0; t < m; ++t) {
-        const T wx = ax[t], wy = ay[t], wz = az[t];
-        const T a2 = wx * wx + wy * wy + wz * wz;
-        big |= a2 > T(1e-4);
-        const T c = T(1) - a2 * (T(1) / T(8) - a2 * (T(1) / T(384)));
-        const T k = T(0.5) - a2 * (T(1) / T(48) - a2 * (T(1) / T(3840)));
-        const T rx = k * wx, ry = k * wy, rz = k * wz;  // vector part of Q
-        const T x = qx[t], y = qy[t], z = qz[t], qw = qs[t];
-        // Hamilton product Q q
-        const T nw = c * qw - rx * x - ry * y - rz * z;
-        const T nx = c * x + rx * qw + ry * z - rz * y;
-        const T ny = c * y - rx * z + ry * qw + rz * x;
-        const T nz = c * z + rx * y - ry * x + rz * qw;
-        const T inv = T(1) / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
-        qx[t] = nx * inv, qy[t] = ny * inv, qz[t] = nz * inv, qs[t] = nw * inv;
-      }
-      large = large || big != 0;
-      for (std::size_t t = 0; t < m; ++t)
-        qc[4 * t] = qx[t], qc[4 * t + 1] = qy[t], qc[4 * t + 2] = qz[t], qc[4 * t + 3] = qs[t];
+    // The flag of the exact branch is an int: a bool OR-ed across the loop kept GCC from
+    // vectorising it (with AVX-512, 500 spheres: 1.3-1.6 us against 4.2-4.5 us;
+    // benchmarks/probes/rotation_probe.cpp). The same operations on every sphere: in a generic
+    // x86-64 build the same values as the scalar loop to the bit; where FMA is enabled the vector
+    // loop may be contracted differently (a rounding change). Vectorises given -fno-math-errno,
+    // as crush's own targets are built.
+    int large = 0;
+    for (std::size_t s = 0; s < n; ++s) {
+      const T wx = w[3 * s] * dt, wy = w[3 * s + 1] * dt, wz = w[3 * s + 2] * dt;
+      const T a2 = wx * wx + wy * wy + wz * wz;
+      large |= a2 > T(1e-4);
+      const T c = T(1) - a2 * (T(1) / T(8) - a2 * (T(1) / T(384)));
+      const T k = T(0.5) - a2 * (T(1) / T(48) - a2 * (T(1) / T(3840)));
+      const T rx = k * wx, ry = k * wy, rz = k * wz;  // vector part of Q
+      const T x = q[4 * s], y = q[4 * s + 1], z = q[4 * s + 2], qw = q[4 * s + 3];
+      // Hamilton product Q q
+      const T nw = c * qw - rx * x - ry * y - rz * z;
+      const T nx = c * x + rx * qw + ry * z - rz * y;
+      const T ny = c * y - rx * z + ry * qw + rz * x;
+      const T nz = c * z + rx * y - ry * x + rz * qw;
+      const T inv = T(1) / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
+      q[4 * s] = nx * inv, q[4 * s + 1] = ny * inv, q[4 * s + 2] = nz * inv, q[4 * s + 3] = nw * inv;
     }
     if (large) {  // a sphere spun by more than 1e-2 rad this step (rare): make it exact
       for (std::size_t s = 0; s < n; ++s) {

@@ -160,10 +160,10 @@ TEST_CASE("a spinning bonded pair with moment springs conserves energy (their en
   CHECK(worst < 2.5e-3);
 }
 
-TEST_CASE("orientations advance by the exact rotation of w dt, sphere by sphere, across chunks",
+TEST_CASE("orientations advance by the exact rotation of w dt, sphere by sphere",
           "[engine][integrator][rotation]") {
-  // rotate_orientations works in chunks of 64 spheres (so that its arithmetic vectorises) and uses
-  // the series of Q(|w| dt) up to 1e-2 rad, the exact rotation above. Every sphere must get its
+  // rotate_orientations runs as a vectorised loop (odd counts leave remainders) and uses the
+  // series of Q(|w| dt) up to 1e-2 rad, the exact rotation above. Every sphere must get its
   // own rotation: q_new = Q(|w| dt, w / |w|) q_old, normalised.
   // Tolerance, 16 eps = 3.6e-15 on every component. Series path: the series is exact to < 1e-17
   // (its first omitted term), each component is four products summed and normalised (a few eps),
@@ -171,7 +171,7 @@ TEST_CASE("orientations advance by the exact rotation of w dt, sphere by sphere,
   // where the series alone is off by 4e3 eps and more): three quaternion products and two
   // normalisations, about as many roundings again. Measured: at most 1.5 eps (series) and 1.0 eps
   // (exact). Failures this catches: a sphere given another's w (off by more than 1e-9), the
-  // exact branch skipped (119 failures) or its flag lost between chunks (11 failures).
+  // exact branch skipped (119 failures) or its flag reset by a later sphere (100 failures).
   std::mt19937_64 rng(11);
   std::normal_distribution<double> gauss;
   const double eps = std::numeric_limits<double>::epsilon();
