@@ -191,6 +191,7 @@ struct campaign_command {
     if (engine.solver == "event") {
       p.set("--event-avalanche", engine.event_avalanche);
       p.set("--event-broken", engine.event_broken);
+      p.set("--event-loose", engine.event_loose);
     }
     return p;
   }

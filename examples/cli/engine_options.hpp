@@ -44,6 +44,7 @@ struct engine_options {
   std::size_t fire_quiet_steps = fire_options{}.avalanche_quiet_steps;
   std::string event_avalanche = "most-overloaded";
   std::string event_broken = "removed";
+  std::string event_loose = "eject";
 
   /// The defaults of the commands that run many tests (campaign, calibrate, study): the
   /// event-driven solver with bond moments, the only engine fast enough for the paper's 600-test
@@ -85,6 +86,11 @@ struct engine_options {
     app->add_option("--event-broken", event_broken,
                     "Event solver: a broken bond is removed, or leaves a frictionless compression contact")
         ->check(CLI::IsMember({"removed", "contact"}))->capture_default_str();
+    app->add_option("--event-loose", event_loose,
+                    "Event solver, broken bonds removed: a piece cut off from the main body that does not press on "
+                    "both platens is taken out of the test (eject), or kept, where a platen it alone touches ends "
+                    "the test as a mechanism (keep)")
+        ->check(CLI::IsMember({"eject", "keep"}))->capture_default_str();
     app->add_option("--fire-increment", fire_increment, "FIRE platen increment per load step, as a fraction of d")
         ->capture_default_str();
     app->add_option("--fire-tolerance", fire_tolerance, "FIRE equilibrium tolerance (relative residual force)")
@@ -136,6 +142,7 @@ struct engine_options {
     s.event.avalanche = event_avalanche == "all-overloaded" ? avalanche_rule::all_overloaded
                                                             : avalanche_rule::most_overloaded;
     s.event.broken = event_broken == "contact" ? broken_bond_rule::contact : broken_bond_rule::removed;
+    s.event.loose = event_loose == "keep" ? loose_piece_rule::keep : loose_piece_rule::eject;
     s.fire.increment_strain = fire_increment;
     s.fire.force_tolerance = fire_tolerance;
     s.fire.dynamic_avalanche = fire_avalanche == "dynamic";

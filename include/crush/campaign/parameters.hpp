@@ -265,6 +265,7 @@ void describe_setup(const test_setup<T>& s, campaign_parameters& p) {
   if (s.integrator == integrator_kind::event) {
     p.set("setup.event.avalanche", s.event.avalanche == avalanche_rule::all_overloaded ? "all_overloaded" : "most_overloaded");
     p.set("setup.event.broken", s.event.broken == broken_bond_rule::contact ? "contact" : "removed");
+    p.set("setup.event.loose", s.event.loose == loose_piece_rule::keep ? "keep" : "eject");
     p.set("setup.event.alpha_kr", s.event.alpha_kr);
     p.set("setup.event.alpha_ktw", s.event.alpha_ktw);
     p.set("setup.event.update", s.event.update == factor_update::refactorize ? "refactorize" : "low_rank");

@@ -44,6 +44,15 @@ enum class broken_bond_rule {
   removed,  ///< nothing: the pair no longer interacts (plain sequentially linear analysis)
 };
 
+/// What becomes of a piece that a break cuts off from the main body (docs/event-driven.md, "Loose
+/// pieces").
+enum class loose_piece_rule {
+  eject,  ///< taken out of the test: with broken bonds removed it touches the main body through no
+          ///< spring, so it carries no load and would only end the test as a mechanism; the
+          ///< platens pass it by (as a chip falls away)
+  keep,   ///< left in: a platen it alone touches drives it without resistance (a mechanism)
+};
+
 /// Which bonds break at once at a fixed displacement.
 enum class avalanche_rule {
   most_overloaded,  ///< one at a time, the most overloaded first, re-solving after each (Rots 2008)
@@ -65,6 +74,7 @@ struct event_options {
   T alpha_kr = T(2);                    ///< YADE alphaKr
   T alpha_ktw = T(2);                   ///< YADE alphaKtw
   broken_bond_rule broken = broken_bond_rule::removed;         ///< what a broken bond becomes
+  loose_piece_rule loose = loose_piece_rule::eject;            ///< broken = removed: cut-off pieces
   avalanche_rule avalanche = avalanche_rule::most_overloaded;  ///< which bonds break at once
   factor_update update = factor_update::low_rank;              ///< how the factorisation follows changes
   std::uint64_t refactor_every = 1000;  ///< low_rank: at most this many modifications per factor
@@ -100,6 +110,7 @@ struct event_stats {
   std::uint64_t unpinned = 0;         ///< pinned unknowns brought back (no longer floppy)
   std::uint64_t unpin_rounds = 0;     ///< residual checks mended by bringing pinned unknowns back
   std::size_t pinned_max = 0;         ///< most unknowns pinned at once (null pivots: floppy modes)
+  std::size_t ejected = 0;            ///< sub-spheres taken out with loose pieces (loose_piece_rule::eject)
   /// @var factor_seconds
   /// s of wall-clock time in numeric factorisations.
   /// @var update_seconds
@@ -865,7 +876,9 @@ class event_driven_test {
   class runner {
    public:
     runner(const event_driven_test& t, const bond_strengths<T>& st, Observer& obs)
-        : t_(t), st_(st), obs_(obs), w_(t.start_), view_(&t, &w_, &version_) {}
+        : t_(t), st_(st), obs_(obs), w_(t.start_), view_(&t, &w_, &version_), ejected_(t.grain_.size(), 0) {
+      fragments_ = fragment_statistics(t_.grain_, w_.intact_mask).first;
+    }
 
     event_result<T> go() {
       const auto clock0 = std::chrono::steady_clock::now();
@@ -940,6 +953,7 @@ class event_driven_test {
               w_.dirty = true;
           }
           for (const auto& [b, mode] : group_) break_bond(b, mode);
+          eject_loose();
           t_.solve(w_);
           bool away = runaway();
           if (!away) {
@@ -1103,6 +1117,7 @@ class event_driven_test {
         if (at < best.D || (at == best.D && best.kind == event_kind::bond)) best = {at, on ? leave : join, which};
       };
       for (std::size_t s = 0; s < t_.grain_.size(); ++s) {
+        if (ejected_[s]) continue;
         const std::size_t z = static_cast<std::size_t>(t_.dz_[s]);
         consider(w_.top_on[s] != 0, w_.u[z] + D - t_.gap_top_[s], w_.u1[z] + T(1), event_kind::top_join,
                  event_kind::top_leave, s);
@@ -1234,6 +1249,7 @@ class event_driven_test {
     void candidates(std::vector<contact_ref>& out) const {
       out.clear();
       for (std::size_t s = 0; s < t_.grain_.size(); ++s) {
+        if (ejected_[s]) continue;
         out.push_back({event_kind::top_join, event_kind::top_leave, s});
         out.push_back({event_kind::bottom_join, event_kind::bottom_leave, s});
       }
@@ -1368,6 +1384,8 @@ class event_driven_test {
       saved_pair_ = w_.pair_on;
       saved_c_ = w_.pair_c;
       saved_last_ = {last_break_, last_break_d_};
+      saved_ejected_ = ejected_;
+      saved_fragments_ = fragments_;
     }
     void restore_state() {
       w_.u = saved_u_;
@@ -1386,8 +1404,48 @@ class event_driven_test {
         queued_.pop_back();
       }
       std::tie(last_break_, last_break_d_) = saved_last_;
+      if (saved_ejected_ != ejected_) {  // the ejection's flips are undone by the saved active set
+        for (std::size_t s = 0; s < ejected_.size(); ++s)
+          if (ejected_[s] && !saved_ejected_[s]) --w_.stats.ejected;
+        ejected_ = saved_ejected_;
+      }
+      fragments_ = saved_fragments_;
       w_.dirty = true;  // the factor is that of the broken state; refactorise should anyone solve
     }
+    // loose_piece_rule::eject. With broken bonds removed, a piece that breaks cut off from the main
+    // body (the most massive fragment of intact bonds) touches it through no spring: it carries no
+    // load, and a platen it alone touches would drive it without resistance (the test would end
+    // as a mechanism, or as a lost load path, at the first chip). Each such piece that does not
+    // press on both platens is taken out: its platen contacts open and never join again, and the
+    // platen passes on to the main body (docs/event-driven.md, "Loose pieces"). Pieces that press
+    // on both platens carry load and stay; so does everything once the grain has split (the main
+    // body below split_fraction of the mass), where the stop rule takes over. Pieces are looked at
+    // when a break adds a fragment (a kept piece that later leaves a platen waits for the next).
+    void eject_loose() {
+      if (t_.ev_.broken != broken_bond_rule::removed || t_.ev_.loose != loose_piece_rule::eject) return;
+      const auto [count, largest] = fragment_statistics(t_.grain_, w_.intact_mask, &label_);
+      if (count == fragments_) return;  // no break since the last look cut anything off
+      fragments_ = count;
+      if (largest < t_.opts_.split_fraction) return;
+      const std::size_t n = t_.grain_.size();
+      piece_mass_.assign(n, T(0));
+      piece_touch_.assign(n, 0);
+      for (std::size_t s = 0; s < n; ++s) {
+        const T r = t_.grain_.radii[s];
+        piece_mass_[label_[s]] += r * r * r;  // fragment_statistics' mass
+        piece_touch_[label_[s]] |= static_cast<std::uint8_t>((w_.top_on[s] ? 1 : 0) | (w_.bottom_on[s] ? 2 : 0));
+      }
+      const std::size_t main = static_cast<std::size_t>(
+          std::max_element(piece_mass_.begin(), piece_mass_.end()) - piece_mass_.begin());
+      for (std::size_t s = 0; s < n; ++s) {
+        if (ejected_[s] || label_[s] == main || piece_touch_[label_[s]] == 3) continue;
+        ejected_[s] = 1;
+        ++w_.stats.ejected;
+        if (w_.top_on[s]) flip_contact(next_event{w_.D, event_kind::top_leave, s});
+        if (w_.bottom_on[s]) flip_contact(next_event{w_.D, event_kind::bottom_leave, s});
+      }
+    }
+
     // A re-solve at fixed D that moves a sub-sphere by more than the free travel (the smallest
     // radius by default) is a snap-through the linear model cannot follow: a near-mechanism whose
     // motion would bring spheres into contacts the model does not have, with rotations no longer
@@ -1395,6 +1453,7 @@ class event_driven_test {
     bool runaway() {
       T jump = T(0);
       for (std::size_t s = 0; s < t_.grain_.size(); ++s) {
+        if (ejected_[s]) continue;
         const T d = (t_.translation(w_.u, t_.base_[s]) - t_.translation(saved_u_, t_.base_[s])).norm();
         if (d > jump) {
           jump = d;
@@ -1514,6 +1573,11 @@ class event_driven_test {
     std::vector<T> saved_u_, saved_u1_, saved_c_;
     std::vector<std::uint8_t> saved_top_, saved_bottom_, saved_pair_;
     std::pair<std::size_t, T> saved_last_{};
+    std::vector<std::uint8_t> ejected_, saved_ejected_;  // sub-spheres of loose pieces taken out
+    std::vector<std::uint32_t> label_;
+    std::vector<T> piece_mass_;
+    std::vector<std::uint8_t> piece_touch_;
+    std::size_t fragments_ = 1, saved_fragments_ = 1;  // fragments when eject_loose last looked
     std::size_t runaway_sphere_ = 0;
     T runaway_jump_ = T(0);
     std::uint64_t steps_ = 0;
@@ -1523,8 +1587,15 @@ class event_driven_test {
     T free_start_ = std::numeric_limits<T>::quiet_NaN();  // start of a zero-stiffness phase
   };
 
-  // diametral_test's rule (crush::load_path_lost), with the active set's platen contacts.
+  // diametral_test's rule (crush::load_path_lost), with the active set's platen contacts; but a top
+  // platen that presses on nothing (no overlap above the resolution of the solve) above a grain
+  // that has not split is on its way down to it, or has just met it (after a loose piece was
+  // ejected, say): quasi-static, it will load it, and the path is not lost.
   bool load_path_lost(const work& w) const {
+    const T tol = length_tolerance(w);
+    bool pressed = false;
+    for (std::size_t s = 0; s < grain_.size() && !pressed; ++s) pressed = w.top_on[s] && top_overlap(w, s) > tol;
+    if (!pressed && fragment_statistics(grain_, w.intact_mask).second >= opts_.split_fraction) return false;
     return crush::load_path_lost(
         grain_, w.intact_mask, opts_.split_fraction,
         [&](std::size_t s) { return w.top_on[s] && top_overlap(w, s) > T(0); },

@@ -2,10 +2,12 @@
 // garbage; floppy modes that carry no load (rigid-body modes, free spins) are pinned silently.
 #include "event_fixtures.hpp"
 
+#include <crush/fixture/observers.hpp>
 #include <crush/solve/event_driven.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -72,4 +74,68 @@ TEST_CASE("floppy modes that carry no load are pinned and change no force", "[ev
   // Axial stiffness is the same either way: E r / n.
   CHECK(plain.initial_stiffness() == Approx(100e6 * r / 5).epsilon(1e-12));
   CHECK(stiff.initial_stiffness() == Approx(100e6 * r / 5).epsilon(1e-12));
+}
+
+TEMPLATE_TEST_CASE("a chip cut off under the top platen is ejected and the platen goes on to the grain",
+                   "[event][mechanism]", float, double) {
+  using T = TestType;
+  const T r = T(3e-5), delta = T(0.6) * r, rho = T(0.5) * r, a = std::sqrt(T(2)) * r;
+  // The fcc cell (five spheres flat on each platen) and a chip of radius rho = r/2 bonded to the
+  // centre of its top face (sphere 11), off the axis, its top delta = 0.6 r above the face: the
+  // top platen touches the chip alone. Pushed down, the chip's bond (at cos theta = 0.733 from
+  // the vertical) breaks in shear: its shear share sin theta = 0.68 of the platen force beats
+  // the friction of its normal share, tan phi cos theta = 0.40.
+  const auto cell = event_test::fcc_cell<T>(r);
+  auto g = cell;
+  const T zc = r + delta - rho, xc = std::sqrt((r + rho) * (r + rho) - zc * zc);
+  REQUIRE(g.centres[11] == vec3<T>(a, a, 2 * a));
+  g.centres.push_back(vec3<T>(a + xc, a, 2 * a + zc));
+  g.radii.push_back(rho);
+  g.bonds.push_back({11, 14});  // the bonds stay sorted: no bond of 12 or 13 follows
+  g.bond_length.push_back(r + rho);
+  const std::size_t chip_bond = g.bond_count() - 1;
+  auto st = event_test::strengths<T>(g.bond_count(), T(1), T(1));
+  st.normal[chip_bond] = st.shear[chip_bond] = T(1e-5);  // N; the cell's (1 N) hold to the cap
+  test_options<T> o;  // stop_drop 0.2: the chip's break drops the force to zero
+  o.max_strain = T(0.2);  // the cap 0.2 d = 1.09 r lies beyond delta (d = 2 a + 2 r + delta = 5.43 r)
+  event_options<T> ev;
+  ev.moments = true;  // a chip on one bond without bending springs would roll: a mechanism at once
+  const T inf = std::numeric_limits<T>::infinity();
+  const T k = event_driven_test<T>(cell, material<T>{}, inf, o, tension_or_shear{}, ev).initial_stiffness();
+  const T tol = T(1e4) * std::numeric_limits<T>::epsilon();
+
+  SECTION("eject (the default): the platen travels delta through empty space, then loads the cell") {
+    event_driven_test<T> t(g, material<T>{}, inf, o, tension_or_shear{}, ev);
+    force_curve<T> curve;
+    curve.every = 1;
+    const auto res = t.run_detailed(st, observers(curve));
+    CHECK(res.test.reason == stop_reason::displacement_cap);
+    CHECK(res.test.bonds_broken == 1);
+    CHECK(res.stats.ejected == 1);
+    REQUIRE(res.test.diameter == Approx(2 * a + 2 * r + delta));
+    // After the break the cell is unloaded again (linear): the platen meets its top face at
+    // D = delta, and from there the force is the cell's k (D - delta), up to the cap 0.1 d.
+    const T cap = o.max_strain * res.test.diameter;
+    REQUIRE(cap > delta);
+    CHECK(res.test.final_displacement == Approx(cap));
+    CHECK(res.test.final_force_top == Approx(k * (cap - delta)).epsilon(tol));
+    CHECK(res.test.peak_force == Approx(k * (cap - delta)).epsilon(tol));
+    bool zero_seen = false;  // the state right after the chip's break: nothing presses the platen
+    for (const auto& p : curve.points) {
+      if (p.bonds_intact == chip_bond && p.force_top == T(0)) zero_seen = true;
+      if (p.displacement > delta * (T(1) + tol))
+        CHECK(p.force_top == Approx(k * (p.displacement - delta)).epsilon(tol).margin(k * r * tol));
+    }
+    CHECK(zero_seen);
+  }
+  SECTION("keep: the platen drives the loose chip beyond the free travel (its radius): a mechanism") {
+    ev.loose = loose_piece_rule::keep;
+    event_driven_test<T> t(g, material<T>{}, inf, o, tension_or_shear{}, ev);
+    const auto res = t.run_detailed(st);
+    CHECK(res.test.reason == stop_reason::mechanism);
+    CHECK(res.test.bonds_broken == 1);
+    CHECK(res.stats.ejected == 0);
+    CHECK(res.test.peak_force < T(1e-4));  // N: the chip's bond's, not the cell's
+    CHECK_THAT(res.stats.mechanism, Catch::Matchers::Contains("drives 1 sub-sphere (14)"));
+  }
 }
