@@ -110,6 +110,7 @@ struct test_command {
       j["stability_limit"] = number(static_cast<double>(r.stability_limit));
       j["wall_seconds"] = r.wall_seconds;
       j["stop_reason"] = to_string(r.reason);
+      if (!r.stop_detail.empty()) j["stop_detail"] = r.stop_detail;
       if (engine.solver == "fire") {  // force evaluations: what a FIRE test costs
         j["solver_iterations"] = r.solver_iterations;
         j["solver_dynamic_steps"] = r.solver_dynamic_steps;
@@ -135,6 +136,7 @@ struct test_command {
         std::cout << " of dt = " << r.dt << " s (stability limit " << r.stability_limit << " s)";
       std::cout << "\n"
                 << "  stopped by            " << to_string(r.reason) << " after " << r.wall_seconds << " s\n";
+      if (!r.stop_detail.empty()) std::cout << "  " << r.stop_detail << "\n";
     }
     return success;
   }

@@ -60,6 +60,17 @@ class TestCommand(CrushTestCase):
         code, _, err = run("test", "--spheres", SPHERES, "--bonds", BONDS, "--solver", "event", "--converge-rate")
         self.assertEqual(code, 2)
         self.assertIn("rate-free", err)
+        # A test ended as a mechanism says what became floppy (seed 1 on this grain; seed 4 above
+        # reaches the cap, and has no detail).
+        self.assertNotIn("stop_detail", r)
+        m = run_json("test", "--spheres", SPHERES, "--bonds", BONDS, "--solver", "event", "--moments",
+                     "--seed", "1", "--json")
+        self.assertEqual(m["stop_reason"], "mechanism")
+        self.assertIn("became a mechanism at a platen displacement of", m["stop_detail"])
+        code, out, _ = run("test", "--spheres", SPHERES, "--bonds", BONDS, "--solver", "event", "--moments",
+                           "--seed", "1")
+        self.assertEqual(code, 0)
+        self.assertIn(m["stop_detail"], out)
 
     def test_recorders(self):
         curve = os.path.join(self.tmp, "curve.csv")

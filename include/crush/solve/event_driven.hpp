@@ -1545,6 +1545,7 @@ class event_driven_test {
       res_.largest_fragment_fraction = largest;
       res_.steps = steps_;
       res_.reason = reason;
+      res_.stop_detail = w_.stats.mechanism;
       res_.final_time = time();
       res_.final_displacement = w_.D;
       res_.final_force_top = t_.force_top(w_);

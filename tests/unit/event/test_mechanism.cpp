@@ -137,5 +137,6 @@ TEMPLATE_TEST_CASE("a chip cut off under the top platen is ejected and the plate
     CHECK(res.stats.ejected == 0);
     CHECK(res.test.peak_force < T(1e-4));  // N: the chip's bond's, not the cell's
     CHECK_THAT(res.stats.mechanism, Catch::Matchers::Contains("drives 1 sub-sphere (14)"));
+    CHECK(res.test.stop_detail == res.stats.mechanism);  // what crush test prints
   }
 }
