@@ -47,9 +47,9 @@ enum class broken_bond_rule {
 /// What becomes of a piece that a break cuts off from the main body (docs/event-driven.md, "Loose
 /// pieces").
 enum class loose_piece_rule {
-  eject,  ///< taken out of the test: with broken bonds removed it touches the main body through no
-          ///< spring, so it carries no load and would only end the test as a mechanism; the
-          ///< platens pass it by (as a chip falls away)
+  eject,  ///< taken out of the test unless it rests on the bottom platen: with broken bonds
+          ///< removed it touches the main body through no spring, so it carries no load and would
+          ///< only end the test as a mechanism; the top platen passes it by (as a chip falls away)
   keep,   ///< left in: a platen it alone touches drives it without resistance (a mechanism)
 };
 
@@ -1413,14 +1413,15 @@ class event_driven_test {
       w_.dirty = true;  // the factor is that of the broken state; refactorise should anyone solve
     }
     // loose_piece_rule::eject. With broken bonds removed, a piece that breaks cut off from the main
-    // body (the most massive fragment of intact bonds) touches it through no spring: it carries no
-    // load, and a platen it alone touches would drive it without resistance (the test would end
-    // as a mechanism, or as a lost load path, at the first chip). Each such piece that does not
-    // press on both platens is taken out: its platen contacts open and never join again, and the
-    // platen passes on to the main body (docs/event-driven.md, "Loose pieces"). Pieces that press
-    // on both platens carry load and stay; so does everything once the grain has split (the main
-    // body below split_fraction of the mass), where the stop rule takes over. Pieces are looked at
-    // when a break adds a fragment (a kept piece that later leaves a platen waits for the next).
+    // body (the most massive fragment of intact bonds) touches it through no spring: unless the
+    // bottom platen holds it, it carries no load, and a top platen it alone touches would drive
+    // it without resistance (the test would end as a mechanism, or as a lost load path, at the
+    // first chip). Each piece that does not rest on the bottom platen is taken out: its platen
+    // contacts open and never join again, and the top platen passes on to the main body
+    // (docs/event-driven.md, "Loose pieces"). Pieces on the bottom platen stay (a column the top
+    // platen will load, or load already); so does everything once the grain has split (the main
+    // body below split_fraction of the mass), where the stop rule takes over. Pieces are looked
+    // at when a break adds a fragment (one that later leaves the bottom platen waits for the next).
     void eject_loose() {
       if (t_.ev_.broken != broken_bond_rule::removed || t_.ev_.loose != loose_piece_rule::eject) return;
       const auto [count, largest] = fragment_statistics(t_.grain_, w_.intact_mask, &label_);
@@ -1433,12 +1434,12 @@ class event_driven_test {
       for (std::size_t s = 0; s < n; ++s) {
         const T r = t_.grain_.radii[s];
         piece_mass_[label_[s]] += r * r * r;  // fragment_statistics' mass
-        piece_touch_[label_[s]] |= static_cast<std::uint8_t>((w_.top_on[s] ? 1 : 0) | (w_.bottom_on[s] ? 2 : 0));
+        piece_touch_[label_[s]] |= w_.bottom_on[s];
       }
       const std::size_t main = static_cast<std::size_t>(
           std::max_element(piece_mass_.begin(), piece_mass_.end()) - piece_mass_.begin());
       for (std::size_t s = 0; s < n; ++s) {
-        if (ejected_[s] || label_[s] == main || piece_touch_[label_[s]] == 3) continue;
+        if (ejected_[s] || label_[s] == main || piece_touch_[label_[s]]) continue;
         ejected_[s] = 1;
         ++w_.stats.ejected;
         if (w_.top_on[s]) flip_contact(next_event{w_.D, event_kind::top_leave, s});
@@ -1545,7 +1546,7 @@ class event_driven_test {
       res_.largest_fragment_fraction = largest;
       res_.steps = steps_;
       res_.reason = reason;
-      res_.stop_detail = w_.stats.mechanism;
+      if (reason == stop_reason::mechanism) res_.stop_detail = w_.stats.mechanism;
       res_.final_time = time();
       res_.final_displacement = w_.D;
       res_.final_force_top = t_.force_top(w_);
@@ -1577,7 +1578,7 @@ class event_driven_test {
     std::vector<std::uint8_t> ejected_, saved_ejected_;  // sub-spheres of loose pieces taken out
     std::vector<std::uint32_t> label_;
     std::vector<T> piece_mass_;
-    std::vector<std::uint8_t> piece_touch_;
+    std::vector<std::uint8_t> piece_touch_;  // per fragment: 1 if it rests on the bottom platen
     std::size_t fragments_ = 1, saved_fragments_ = 1;  // fragments when eject_loose last looked
     std::size_t runaway_sphere_ = 0;
     T runaway_jump_ = T(0);

@@ -84,7 +84,9 @@ TEMPLATE_TEST_CASE("a chip cut off under the top platen is ejected and the plate
   // centre of its top face (sphere 11), off the axis, its top delta = 0.6 r above the face: the
   // top platen touches the chip alone. Pushed down, the chip's bond (at cos theta = 0.733 from
   // the vertical) breaks in shear: its shear share sin theta = 0.68 of the platen force beats
-  // the friction of its normal share, tan phi cos theta = 0.40.
+  // the friction of its normal share, tan phi cos theta = 0.40. Beside the cell, unbonded to it,
+  // stands a column of 5 spheres (15-19) of radius rc = 0.45 r on the bottom platen, its top
+  // eps = 0.33 r below the cell's: a piece that the top platen loads too, from D = delta + eps.
   const auto cell = event_test::fcc_cell<T>(r);
   auto g = cell;
   const T zc = r + delta - rho, xc = std::sqrt((r + rho) * (r + rho) - zc * zc);
@@ -94,37 +96,71 @@ TEMPLATE_TEST_CASE("a chip cut off under the top platen is ejected and the plate
   g.bonds.push_back({11, 14});  // the bonds stay sorted: no bond of 12 or 13 follows
   g.bond_length.push_back(r + rho);
   const std::size_t chip_bond = g.bond_count() - 1;
+  const T rc = T(0.45) * r, eps = 2 * a + 2 * r - 10 * rc;
+  agglomerate<T> column;
+  for (int q = 0; q < 5; ++q) {
+    column.centres.push_back(vec3<T>(-3 * r, a, -r + T(2 * q + 1) * rc));
+    column.radii.push_back(rc);
+  }
+  for (std::uint32_t q = 1; q < 5; ++q) {
+    column.bonds.push_back({q - 1, q});
+    column.bond_length.push_back(2 * rc);
+  }
+  for (std::size_t q = 0; q < 5; ++q) {  // appended: bonds (15,16) ... (18,19) keep the order
+    g.centres.push_back(column.centres[q]);
+    g.radii.push_back(rc);
+  }
+  for (const auto& b : column.bonds) g.bonds.push_back({b.i + 15, b.j + 15});
+  for (T l : column.bond_length) g.bond_length.push_back(l);
+  const std::size_t broken_one = g.bond_count() - 1;  // bonds intact after the chip's break
   auto st = event_test::strengths<T>(g.bond_count(), T(1), T(1));
   st.normal[chip_bond] = st.shear[chip_bond] = T(1e-5);  // N; the cell's (1 N) hold to the cap
   test_options<T> o;  // stop_drop 0.2: the chip's break drops the force to zero
-  o.max_strain = T(0.2);  // the cap 0.2 d = 1.09 r lies beyond delta (d = 2 a + 2 r + delta = 5.43 r)
+  o.max_strain = T(0.3);  // the cap 0.3 d = 1.63 r lies beyond delta + eps (d = 2 a + 2 r + delta = 5.43 r)
   event_options<T> ev;
   ev.moments = true;  // a chip on one bond without bending springs would roll: a mechanism at once
   const T inf = std::numeric_limits<T>::infinity();
   const T k = event_driven_test<T>(cell, material<T>{}, inf, o, tension_or_shear{}, ev).initial_stiffness();
+  const T kc = event_driven_test<T>(column, material<T>{}, inf, o, tension_or_shear{}, ev).initial_stiffness();
+  // The forces after the break are those of the cell alone, solved by a factor that has been
+  // modified (the chip's bond, its platen contact) rather than fresh, against k from a fresh one:
+  // a few hundred u at most on these stiffnesses (test_analytic.cpp's rel_tol argument); 1e4 u.
   const T tol = T(1e4) * std::numeric_limits<T>::epsilon();
 
-  SECTION("eject (the default): the platen travels delta through empty space, then loads the cell") {
+  SECTION("eject (the default): the platen travels delta through empty space, then loads cell and column") {
     event_driven_test<T> t(g, material<T>{}, inf, o, tension_or_shear{}, ev);
     force_curve<T> curve;
     curve.every = 1;
-    const auto res = t.run_detailed(st, observers(curve));
+    break_log<T> log;
+    const auto res = t.run_detailed(st, observers(curve, log));
     CHECK(res.test.reason == stop_reason::displacement_cap);
     CHECK(res.test.bonds_broken == 1);
-    CHECK(res.stats.ejected == 1);
+    REQUIRE(log.events.size() == 1);
+    CHECK(log.events[0].bond == chip_bond);
+    CHECK(log.events[0].mode == failure_mode::shear);  // as the geometry above says
+    CHECK(res.stats.ejected == 1);  // the chip; the column on the bottom platen stays
+    CHECK(res.test.stop_detail.empty());
     REQUIRE(res.test.diameter == Approx(2 * a + 2 * r + delta));
     // After the break the cell is unloaded again (linear): the platen meets its top face at
-    // D = delta, and from there the force is the cell's k (D - delta), up to the cap 0.1 d.
+    // D = delta and the column at delta + eps; the force is k (D - delta) + kc (D - delta - eps)+,
+    // up to the cap 0.3 d.
     const T cap = o.max_strain * res.test.diameter;
-    REQUIRE(cap > delta);
+    auto expected = [&](T D) { return k * (D - delta) + kc * std::max(T(0), D - delta - eps); };
+    REQUIRE(kc * (cap - delta - eps) > 10 * tol * expected(cap));  // a column ejected with the chip would show
     CHECK(res.test.final_displacement == Approx(cap));
-    CHECK(res.test.final_force_top == Approx(k * (cap - delta)).epsilon(tol));
-    CHECK(res.test.peak_force == Approx(k * (cap - delta)).epsilon(tol));
-    bool zero_seen = false;  // the state right after the chip's break: nothing presses the platen
+    CHECK(res.test.final_force_top == Approx(expected(cap)).epsilon(tol));
+    CHECK(res.test.peak_force == Approx(expected(cap)).epsilon(tol));
+    // Between the break and D = delta nothing presses either platen (the cell carries nothing);
+    // the state right after the break is one of those.
+    bool zero_seen = false;
     for (const auto& p : curve.points) {
-      if (p.bonds_intact == chip_bond && p.force_top == T(0)) zero_seen = true;
+      if (p.bonds_intact == broken_one && p.displacement <= delta) {
+        CHECK(p.force_top == T(0));
+        CHECK(p.force_bottom == Approx(0).margin(k * r * tol));
+        zero_seen = true;
+      }
       if (p.displacement > delta * (T(1) + tol))
-        CHECK(p.force_top == Approx(k * (p.displacement - delta)).epsilon(tol).margin(k * r * tol));
+        CHECK(p.force_top == Approx(expected(p.displacement)).epsilon(tol).margin(k * r * tol));
     }
     CHECK(zero_seen);
   }
