@@ -1424,20 +1424,14 @@ class event_driven_test {
     // at when a break adds a fragment (one that later leaves the bottom platen waits for the next).
     void eject_loose() {
       if (t_.ev_.broken != broken_bond_rule::removed || t_.ev_.loose != loose_piece_rule::eject) return;
-      const auto [count, largest] = fragment_statistics(t_.grain_, w_.intact_mask, &label_);
+      std::uint32_t main = 0;  // the main body's label
+      const auto [count, largest] = fragment_statistics(t_.grain_, w_.intact_mask, &label_, &main);
       if (count == fragments_) return;  // no break since the last look cut anything off
       fragments_ = count;
       if (largest < t_.opts_.split_fraction) return;
       const std::size_t n = t_.grain_.size();
-      piece_mass_.assign(n, T(0));
       piece_touch_.assign(n, 0);
-      for (std::size_t s = 0; s < n; ++s) {
-        const T r = t_.grain_.radii[s];
-        piece_mass_[label_[s]] += r * r * r;  // fragment_statistics' mass
-        piece_touch_[label_[s]] |= w_.bottom_on[s];
-      }
-      const std::size_t main = static_cast<std::size_t>(
-          std::max_element(piece_mass_.begin(), piece_mass_.end()) - piece_mass_.begin());
+      for (std::size_t s = 0; s < n; ++s) piece_touch_[label_[s]] |= w_.bottom_on[s];
       for (std::size_t s = 0; s < n; ++s) {
         if (ejected_[s] || label_[s] == main || piece_touch_[label_[s]]) continue;
         ejected_[s] = 1;
@@ -1577,7 +1571,6 @@ class event_driven_test {
     std::pair<std::size_t, T> saved_last_{};
     std::vector<std::uint8_t> ejected_, saved_ejected_;  // sub-spheres of loose pieces taken out
     std::vector<std::uint32_t> label_;
-    std::vector<T> piece_mass_;
     std::vector<std::uint8_t> piece_touch_;  // per fragment: 1 if it rests on the bottom platen
     std::size_t fragments_ = 1, saved_fragments_ = 1;  // fragments when eject_loose last looked
     std::size_t runaway_sphere_ = 0;
@@ -1597,7 +1590,7 @@ class event_driven_test {
     const T tol = length_tolerance(w);
     bool pressed = false;
     for (std::size_t s = 0; s < grain_.size() && !pressed; ++s) pressed = w.top_on[s] && top_overlap(w, s) > tol;
-    if (!pressed && fragment_statistics(grain_, w.intact_mask).second >= opts_.split_fraction) return false;
+    if (!pressed) return fragment_statistics(grain_, w.intact_mask).second < opts_.split_fraction;
     return crush::load_path_lost(
         grain_, w.intact_mask, opts_.split_fraction,
         [&](std::size_t s) { return w.top_on[s] && top_overlap(w, s) > T(0); },

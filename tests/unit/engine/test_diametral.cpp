@@ -121,3 +121,34 @@ TEST_CASE("configured_test runs every integrator and criterion", "[engine][diame
         CHECK(std::isfinite(res.sigma));
       }
 }
+
+TEST_CASE("fragment_statistics: count, largest mass fraction, labels, largest label", "[engine][diametral]") {
+  // Six sub-spheres in a row, bonds 0-1, 1-2, 2-3, 3-4, 4-5; masses ~ r^3.
+  agglomerate<double> g;
+  g.radii = {1, 1, 2, 1, 1, 2};
+  for (std::size_t s = 0; s < g.radii.size(); ++s) g.centres.push_back({3.0 * static_cast<double>(s), 0, 0});
+  for (std::uint32_t s = 0; s + 1 < 6; ++s) g.bonds.push_back({s, s + 1});
+  std::vector<std::uint32_t> label;
+  std::uint32_t main = 99;
+  SECTION("three fragments, the heaviest in the middle") {
+    // 1-2 and 4-5 broken: {0,1} mass 2, {2,3,4} mass 10, {5} mass 8, of 20.
+    const auto [count, largest] = fragment_statistics(g, {1, 0, 1, 1, 0}, &label, &main);
+    CHECK(count == 3);
+    CHECK(largest == 0.5);
+    CHECK(label == std::vector<std::uint32_t>{0, 0, 2, 2, 2, 5});  // the smallest index of each fragment
+    CHECK(main == 2);
+  }
+  SECTION("equal masses: the first fragment in label order") {
+    g.radii = {1, 1, 1, 1, 1, 1};
+    const auto [count, largest] = fragment_statistics(g, {1, 0, 1, 0, 0}, &label, &main);  // {0,1} {2,3} {4} {5}
+    CHECK(count == 4);
+    CHECK(largest == Approx(1.0 / 3.0));
+    CHECK(main == 0);
+  }
+  SECTION("all intact: one fragment holding everything") {
+    const auto [count, largest] = fragment_statistics(g, {1, 1, 1, 1, 1}, nullptr, &main);
+    CHECK(count == 1);
+    CHECK(largest == 1.0);
+    CHECK(main == 0);
+  }
+}
