@@ -72,6 +72,24 @@ class TestCommand(CrushTestCase):
         self.assertEqual(code, 0)
         self.assertIn(m["stop_detail"], out)
 
+    def test_event_contacts_settle_on_the_paper_particle(self):
+        # Broken bonds as contacts on the paper's particle, the laws study's test 14 (master seed 1:
+        # its bond seed is the campaigns' stream seed of test 14). Two contacts of one sub-sphere
+        # at zero overlap used to open and close in turn at D = 11.7 um until the solver gave up
+        # ("the contacts do not settle", 6528 Newton steps); past the cycle guard a contact on the
+        # boundary keeps its state after a full Newton step, the contacts settle, and the test
+        # ends normally, as a mechanism at that displacement (docs/event-driven.md, "Contacts
+        # that do not settle").
+        d = os.path.join(self.tmp, "paper")
+        run_json("pack", "--diameter", "0.6e-3", "--radius", "0.03e-3", "--count", "500", "--seed", "1",
+                 "--out", d, "--json")
+        r = run_json("test", "--spheres", os.path.join(d, "spheres.csv"), "--bonds", os.path.join(d, "bonds.csv"),
+                     "--solver", "event", "--moments", "--event-broken", "contact",
+                     "--seed", "11772988084533397650", "--json")
+        self.assertEqual(r["stop_reason"], "mechanism")
+        self.assertIn("became a mechanism at a platen displacement of 1.1696", r["stop_detail"])
+        self.assertGreater(r["peak_force"], 0)
+
     def test_recorders(self):
         curve = os.path.join(self.tmp, "curve.csv")
         events = os.path.join(self.tmp, "events.csv")

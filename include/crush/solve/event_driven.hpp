@@ -1265,6 +1265,11 @@ class event_driven_test {
       candidates(cs);
       last_d_.assign(cs.size(), T(0));
       const std::size_t limit = 4 * cs.size() + 64;
+      // Past this many steps the boundary rule below is cycling at the resolution (two contacts
+      // of one sub-sphere at zero overlap, each closing as the other opens, for thousands of steps:
+      // docs/event-driven.md, "Contacts that do not settle"): from then on a contact on the boundary
+      // keeps its state after a full Newton step, which solves the model within the resolution.
+      const std::size_t cycle_guard = cs.size() + 64;
       std::vector<T>& u0 = old_u_;
       std::vector<T>& dir = dir_;
       std::vector<T>& y = ky_;
@@ -1273,6 +1278,7 @@ class event_driven_test {
         // The active set of the Newton step: the contacts that overlap at the current point; one
         // on the boundary (|o| within the resolution, where a damped step stopped) follows the
         // direction of the last step, so that the next step does not run into it again.
+        const bool follow = !at_solution || it < cycle_guard;
         const T tol_l = length_tolerance();
         std::size_t flips = 0;
         last_d_.resize(cs.size(), T(0));
@@ -1283,8 +1289,8 @@ class event_driven_test {
           bool want = on;
           if (o > tol_l) want = true;
           else if (o < -tol_l) want = false;
-          else if (last_d_[q] > T(0)) want = true;
-          else if (last_d_[q] < T(0)) want = false;
+          else if (follow && last_d_[q] > T(0)) want = true;
+          else if (follow && last_d_[q] < T(0)) want = false;
           if (want != on) {
             flip_contact(next_event{w_.D, on ? c.leave : c.join, c.which});
             ++flips;
