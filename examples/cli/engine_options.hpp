@@ -87,9 +87,10 @@ struct engine_options {
                     "Event solver: a broken bond is removed, or leaves a frictionless compression contact")
         ->check(CLI::IsMember({"removed", "contact"}))->capture_default_str();
     app->add_option("--event-loose", event_loose,
-                    "Event solver, broken bonds removed: a piece cut off from the main body that does not press on "
-                    "both platens is taken out of the test (eject), or kept, where a platen it alone touches ends "
-                    "the test as a mechanism (keep)")
+                    "Event solver: a piece cut off from the main body that does not rest on the bottom platen is "
+                    "taken out of the test (eject) when it is cut off (broken bonds removed) or when the re-solve "
+                    "after a break would squeeze it out beyond the free travel (broken bonds as contacts); or kept, "
+                    "where such a piece ends the test as a mechanism (keep)")
         ->check(CLI::IsMember({"eject", "keep"}))->capture_default_str();
     app->add_option("--fire-increment", fire_increment, "FIRE platen increment per load step, as a fraction of d")
         ->capture_default_str();

@@ -77,9 +77,11 @@ class TestCommand(CrushTestCase):
         # its bond seed is the campaigns' stream seed of test 14). Two contacts of one sub-sphere
         # at zero overlap used to open and close in turn at D = 11.7 um until the solver gave up
         # ("the contacts do not settle", 6528 Newton steps); past the cycle guard a contact on the
-        # boundary keeps its state after a full Newton step, the contacts settle, and the test
-        # ends normally, as a mechanism at that displacement (docs/event-driven.md, "Contacts
-        # that do not settle").
+        # boundary keeps its state after a full Newton step and the contacts settle
+        # (docs/event-driven.md, "Contacts that do not settle"). At that displacement the settle
+        # squeezes a one-sphere piece (47) out beyond the free travel: it is ejected (the test
+        # ended there as a mechanism before pieces were), and the test goes on to end as a
+        # mechanism at 28.8 um, past the cycle.
         d = os.path.join(self.tmp, "paper")
         run_json("pack", "--diameter", "0.6e-3", "--radius", "0.03e-3", "--count", "500", "--seed", "1",
                  "--out", d, "--json")
@@ -87,7 +89,7 @@ class TestCommand(CrushTestCase):
                      "--solver", "event", "--moments", "--event-broken", "contact",
                      "--seed", "11772988084533397650", "--json")
         self.assertEqual(r["stop_reason"], "mechanism")
-        self.assertIn("became a mechanism at a platen displacement of 1.1696", r["stop_detail"])
+        self.assertIn("became a mechanism at a platen displacement of 2.8785", r["stop_detail"])
         self.assertGreater(r["peak_force"], 0)
 
     def test_recorders(self):

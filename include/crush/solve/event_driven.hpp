@@ -47,10 +47,14 @@ enum class broken_bond_rule {
 /// What becomes of a piece that a break cuts off from the main body (docs/event-driven.md, "Loose
 /// pieces").
 enum class loose_piece_rule {
-  eject,  ///< taken out of the test unless it rests on the bottom platen: with broken bonds
-          ///< removed it touches the main body through no spring, so it carries no load and would
-          ///< only end the test as a mechanism; the top platen passes it by (as a chip falls away)
-  keep,   ///< left in: a platen it alone touches drives it without resistance (a mechanism)
+  eject,  ///< taken out of the test unless it rests on the bottom platen. With broken bonds
+          ///< removed, when it is cut off: it touches the main body through no spring, so it
+          ///< carries no load and would only end the test as a mechanism; the top platen passes
+          ///< it by (as a chip falls away). With broken bonds as contacts it may carry load, so it
+          ///< stays until a re-solve after a break would move it beyond the free travel (squeezed
+          ///< out between frictionless contacts, a snap-through that ended the test before)
+  keep,   ///< left in: a platen it alone touches drives it without resistance, and one squeezed out
+          ///< ends the test (a mechanism either way)
 };
 
 /// Which bonds break at once at a fixed displacement.
@@ -74,7 +78,7 @@ struct event_options {
   T alpha_kr = T(2);                    ///< YADE alphaKr
   T alpha_ktw = T(2);                   ///< YADE alphaKtw
   broken_bond_rule broken = broken_bond_rule::removed;         ///< what a broken bond becomes
-  loose_piece_rule loose = loose_piece_rule::eject;            ///< broken = removed: cut-off pieces
+  loose_piece_rule loose = loose_piece_rule::eject;            ///< what becomes of cut-off pieces
   avalanche_rule avalanche = avalanche_rule::most_overloaded;  ///< which bonds break at once
   factor_update update = factor_update::low_rank;              ///< how the factorisation follows changes
   std::uint64_t refactor_every = 1000;  ///< low_rank: at most this many modifications per factor
@@ -954,13 +958,23 @@ class event_driven_test {
           }
           for (const auto& [b, mode] : group_) break_bond(b, mode);
           eject_loose();
-          t_.solve(w_);
-          bool away = runaway();
-          if (!away) {
-            const int settled = settle_contacts();
-            away = settled < 0;
-            if (settled > 0) t_.solve(w_);  // the rate of the settled configuration
-          }
+          bool away = false, took_out = false;
+          do {  // each round that ejects a squeezed piece takes out at least one sub-sphere
+            try {
+              t_.solve(w_);
+              away = runaway();
+              if (!away) {
+                const int settled = settle_contacts();
+                away = settled < 0;
+                if (settled > 0) t_.solve(w_);  // the rate of the settled configuration
+              }
+            } catch (const mechanism_error&) {
+              if (!took_out) throw;
+              away = true;  // what was taken out held the main body up: the runaway before stands
+              break;
+            }
+            took_out = away && eject_squeezed();
+          } while (took_out);
           if (away) {  // the new equilibrium lies beyond the linear model: end before these breaks
             restore_state();
             w_.stats.mechanism = describe_runaway();
@@ -1149,7 +1163,7 @@ class event_driven_test {
               }
             }
           }
-        } else if (t_.ev_.broken == broken_bond_rule::contact) {
+        } else if (t_.ev_.broken == broken_bond_rule::contact && pair_live(b)) {
           consider(w_.pair_on[b] != 0, t_.pair_overlap(w_, b, w_.u), -g.n.dot(t_.bond_delta(g, w_.u1)),
                    event_kind::pair_join, event_kind::pair_leave, b);
         }
@@ -1255,7 +1269,7 @@ class event_driven_test {
       }
       if (t_.ev_.broken == broken_bond_rule::contact)
         for (std::size_t b = 0; b < t_.geo_.size(); ++b)
-          if (!w_.intact_mask[b]) out.push_back({event_kind::pair_join, event_kind::pair_leave, b});
+          if (!w_.intact_mask[b] && pair_live(b)) out.push_back({event_kind::pair_join, event_kind::pair_leave, b});
     }
 
     // Returns 1 if a contact changed (the rate w_.u1 is then stale), 0 if none did, -1 if the
@@ -1447,22 +1461,70 @@ class event_driven_test {
       }
     }
 
+    // loose_piece_rule::eject with broken bonds as contacts. A piece cut off from the main body
+    // keeps its contacts and may carry load through them, so it stays at the cut; but held by
+    // frictionless contacts alone it can be squeezed out: the re-solve after a break moves it by
+    // more than the free travel (seated paper's particle, seed 2866207269471624992: the
+    // two-sphere piece 112-322 under the top platen, by 0.37 mm, at 18 % of FIRE's peak). That
+    // motion takes it out of the grain, as a chip flies off; the main body, unless it runs away
+    // too, carries on. Each piece with a sub-sphere beyond the free travel is taken out (its
+    // contacts open and never close again) and the equilibrium is solved again from the state
+    // before the breaks. Returns whether anything was taken out.
+    bool eject_squeezed() {
+      if (t_.ev_.broken != broken_bond_rule::contact || t_.ev_.loose != loose_piece_rule::eject) return false;
+      std::uint32_t main = 0;
+      const auto [count, largest] = fragment_statistics(t_.grain_, w_.intact_mask, &label_, &main);
+      if (count < 2 || largest < t_.opts_.split_fraction) return false;
+      const std::size_t n = t_.grain_.size();
+      piece_touch_.assign(n, 0);  // 1: rests on the bottom platen; 2: runs away (and does not)
+      for (std::size_t s = 0; s < n; ++s)
+        if (w_.bottom_on[s] || saved_bottom_[s]) piece_touch_[label_[s]] = 1;
+      bool any = false;
+      for (std::size_t s = 0; s < n; ++s) {
+        if (ejected_[s] || !(jump(s) > t_.free_travel_)) continue;
+        // The main body running away is a mechanism. A piece on the bottom platen may hold the
+        // main body up, so it stays, as eject_loose leaves it (taking out such a piece, 7 spheres,
+        // seated, seed 3972301537467247044, left the stiffness singular in a loaded direction).
+        if (label_[s] == main || piece_touch_[label_[s]] == 1) return false;
+        piece_touch_[label_[s]] = 2;
+        any = true;
+      }
+      if (!any) return false;
+      for (std::size_t s = 0; s < n; ++s) {
+        if (ejected_[s] || piece_touch_[label_[s]] != 2) continue;
+        ejected_[s] = 1;
+        ++w_.stats.ejected;
+        if (w_.top_on[s]) flip_contact(next_event{w_.D, event_kind::top_leave, s});
+        if (w_.bottom_on[s]) flip_contact(next_event{w_.D, event_kind::bottom_leave, s});
+      }
+      for (std::size_t b = 0; b < t_.geo_.size(); ++b)
+        if (w_.pair_on[b] && !pair_live(b)) flip_contact(next_event{w_.D, event_kind::pair_leave, b});
+      w_.u = saved_u_;  // the pieces left float (pinned) where they were before the breaks
+      return true;
+    }
+    // A broken bond can be a contact unless one of its sub-spheres was taken out.
+    bool pair_live(std::size_t b) const { return !ejected_[t_.geo_[b].i] && !ejected_[t_.geo_[b].j]; }
+    // How far sub-sphere s has moved since the state before the current breaks.
+    T jump(std::size_t s) const {
+      return (t_.translation(w_.u, t_.base_[s]) - t_.translation(saved_u_, t_.base_[s])).norm();
+    }
+
     // A re-solve at fixed D that moves a sub-sphere by more than the free travel (the smallest
     // radius by default) is a snap-through the linear model cannot follow: a near-mechanism whose
     // motion would bring spheres into contacts the model does not have, with rotations no longer
     // small.
     bool runaway() {
-      T jump = T(0);
+      T far = T(0);
       for (std::size_t s = 0; s < t_.grain_.size(); ++s) {
         if (ejected_[s]) continue;
-        const T d = (t_.translation(w_.u, t_.base_[s]) - t_.translation(saved_u_, t_.base_[s])).norm();
-        if (d > jump) {
-          jump = d;
+        const T d = jump(s);
+        if (d > far) {
+          far = d;
           runaway_sphere_ = s;
         }
       }
-      runaway_jump_ = jump;
-      return jump > t_.free_travel_;
+      runaway_jump_ = far;
+      return far > t_.free_travel_;
     }
     std::string describe_runaway() const {
       const auto& g = t_.geo_[group_.front().first];

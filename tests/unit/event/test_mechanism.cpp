@@ -176,3 +176,66 @@ TEMPLATE_TEST_CASE("a chip cut off under the top platen is ejected and the plate
     CHECK(res.test.stop_detail == res.stats.mechanism);  // what crush test prints
   }
 }
+
+TEMPLATE_TEST_CASE("broken bonds as contacts: a chip squeezed out between frictionless contacts is ejected",
+                   "[event][mechanism]", float, double) {
+  using T = TestType;
+  const T r = T(3e-5), rho = T(0.5) * r, a = std::sqrt(T(2)) * r, theta = T(0.02);
+  // The fcc cell and a chip of radius rho = r/2 bonded on top of the centre of its top face
+  // (sphere 11), theta = 0.02 rad off the vertical: the top platen touches the chip alone, delta
+  // above the face. Without friction (friction angle 0) the chip's bond breaks in shear once its
+  // shear share sin(theta) of the platen force reaches its strength, in compression, so it stays
+  // a closed contact. Held then by two frictionless springs whose normals are theta apart, the chip
+  // is in equilibrium only with both unloaded: it slides sideways by about its overlaps over
+  // tan(theta), 50 times them, beyond the free travel (its radius): squeezed out, as the paper's
+  // particle's two-sphere chip 112-322 was (event_driven.hpp, eject_squeezed).
+  const auto cell = event_test::fcc_cell<T>(r);
+  auto g = cell;
+  REQUIRE(g.centres[11] == vec3<T>(a, a, 2 * a));
+  g.centres.push_back(vec3<T>(a + (r + rho) * std::sin(theta), a, 2 * a + (r + rho) * std::cos(theta)));
+  g.radii.push_back(rho);
+  g.bonds.push_back({11, 14});  // the bonds stay sorted: no bond of 12 or 13 follows
+  g.bond_length.push_back(r + rho);
+  const std::size_t chip_bond = g.bond_count() - 1;
+  const T delta = (r + rho) * std::cos(theta) + rho - r;  // the chip's top above the face
+  material<T> m;
+  m.friction_angle = T(0);
+  test_options<T> o;
+  o.max_strain = T(0.3);  // 0.3 d = 1.6 r, beyond delta = 0.5 r
+  event_options<T> ev;
+  ev.moments = true;
+  ev.broken = broken_bond_rule::contact;
+  const T inf = std::numeric_limits<T>::infinity();
+  const T k_all = event_driven_test<T>(g, m, inf, o, tension_or_shear{}, ev).initial_stiffness();
+  const T k = event_driven_test<T>(cell, m, inf, o, tension_or_shear{}, ev).initial_stiffness();
+  // The chip's bond breaks at about D_b = 0.02 r: shear strength sin(theta) k_all D_b.
+  auto st = event_test::strengths<T>(g.bond_count(), T(1), T(1));
+  st.shear[chip_bond] = std::sin(theta) * k_all * T(0.02) * r;
+  const T tol = T(1e4) * std::numeric_limits<T>::epsilon();  // as in the chip test above
+
+  SECTION("eject (the default): the chip goes, the platen travels on to the cell and loads it") {
+    event_driven_test<T> t(g, m, inf, o, tension_or_shear{}, ev);
+    const auto res = t.run_detailed(st);
+    INFO(res.test.stop_detail);
+    CHECK(res.test.reason == stop_reason::displacement_cap);
+    CHECK(res.test.bonds_broken == 1);
+    CHECK(res.test.bonds_broken_shear == 1);
+    CHECK(res.stats.ejected == 1);
+    const T cap = o.max_strain * res.test.diameter;
+    CHECK(res.test.final_displacement == Approx(cap));
+    CHECK(res.test.final_force_top == Approx(k * (cap - delta)).epsilon(tol));
+  }
+  SECTION("keep: the test ends at the chip's break, a snap-through beyond the linear model") {
+    ev.loose = loose_piece_rule::keep;
+    event_driven_test<T> t(g, m, inf, o, tension_or_shear{}, ev);
+    const auto res = t.run_detailed(st);
+    CHECK(res.test.reason == stop_reason::mechanism);
+    CHECK(res.test.bonds_broken == 0);  // the break is undone: the test ends before it
+    CHECK(res.stats.ejected == 0);
+    CHECK_THAT(res.test.stop_detail, Catch::Matchers::Contains("would move sub-sphere 14"));
+    // Before the break the chip passes the platen force F = k_all D to sphere 11 through its bond
+    // alone, so the bond carries -F e_z and its shear share is exactly F sin(theta): it breaks at
+    // D = 0.02 r, at the peak F = k_all 0.02 r (a linear load path: rounding only).
+    CHECK(res.test.peak_force == Approx(k_all * T(0.02) * r).epsilon(tol));
+  }
+}
