@@ -92,6 +92,24 @@ class TestCommand(CrushTestCase):
         self.assertIn("became a mechanism at a platen displacement of 2.8785", r["stop_detail"])
         self.assertGreater(r["peak_force"], 0)
 
+    def test_event_contacts_failed_resolve_ends_as_mechanism(self):
+        # Broken bonds as contacts on the seated paper's particle, test 129 of master seed 1 (its
+        # bond seed is the campaigns' stream seed of test 129): the re-solve after breaking bond
+        # 658 at D = 9.22 um does not settle within its bound (6372 Newton steps). That stopped
+        # the test, and a campaign, with crush::numerical_error; now the test ends before that
+        # break as a mechanism, with the solver's message in stop_detail (docs/event-driven.md,
+        # "Squeezed-out pieces").
+        d = os.path.join(self.tmp, "paper")
+        run_json("pack", "--diameter", "0.6e-3", "--radius", "0.03e-3", "--count", "500", "--seed", "1",
+                 "--out", d, "--json")
+        r = run_json("test", "--spheres", os.path.join(d, "spheres.csv"), "--bonds", os.path.join(d, "bonds.csv"),
+                     "--solver", "event", "--moments", "--seat", "--event-broken", "contact",
+                     "--seed", "8873339523347998465", "--json")
+        self.assertEqual(r["stop_reason"], "mechanism")
+        self.assertIn("a platen displacement of 9.2196", r["stop_detail"])
+        self.assertIn("failed (event-driven test: the contacts do not settle", r["stop_detail"])
+        self.assertGreater(r["peak_force"], 0)
+
     def test_recorders(self):
         curve = os.path.join(self.tmp, "curve.csv")
         events = os.path.join(self.tmp, "events.csv")

@@ -959,6 +959,7 @@ class event_driven_test {
           for (const auto& [b, mode] : group_) break_bond(b, mode);
           eject_loose();
           bool away = false, took_out = false;
+          std::string failure;  // why the re-solve failed, if it did
           do {  // each round that ejects a squeezed piece takes out at least one sub-sphere
             try {
               t_.solve(w_);
@@ -968,16 +969,23 @@ class event_driven_test {
                 away = settled < 0;
                 if (settled > 0) t_.solve(w_);  // the rate of the settled configuration
               }
-            } catch (const mechanism_error&) {
-              if (!took_out) throw;
-              away = true;  // what was taken out held the main body up: the runaway before stands
+            } catch (const numerical_error& e) {
+              // After an ejection: what was taken out held the main body up, and the runaway
+              // before stands. With broken bonds as contacts, a re-solve that fails (a loaded soft
+              // mode, contacts that do not settle) ends the test before these breaks, as a
+              // mechanism: a campaign keeps the test's peak so far (docs/event-driven.md,
+              // "Squeezed-out pieces"). Otherwise the error is the caller's.
+              const bool contact = t_.ev_.broken == broken_bond_rule::contact && !t_.ev_.throw_on_mechanism;
+              if (!took_out && !contact) throw;
+              if (!took_out) failure = e.what();
+              away = true;
               break;
             }
             took_out = away && eject_squeezed();
           } while (took_out);
           if (away) {  // the new equilibrium lies beyond the linear model: end before these breaks
             restore_state();
-            w_.stats.mechanism = describe_runaway();
+            w_.stats.mechanism = failure.empty() ? describe_runaway() : describe_failure(failure);
             if (t_.ev_.throw_on_mechanism) throw mechanism_error(w_.stats.mechanism);
             r = dropped() && t_.load_path_lost(w_) ? stop_reason::load_path_lost : stop_reason::mechanism;
             break;
@@ -1525,6 +1533,13 @@ class event_driven_test {
       }
       runaway_jump_ = far;
       return far > t_.free_travel_;
+    }
+    std::string describe_failure(const std::string& why) const {
+      const auto& g = t_.geo_[group_.front().first];
+      return detail::cat("event-driven test: the bonded network became a mechanism at a platen displacement of ",
+                         w_.D, " m: the re-solve after breaking bond ", group_.front().first, " (sub-spheres ", g.i,
+                         "-", g.j, ")", group_.size() > 1 ? detail::cat(" and ", group_.size() - 1, " more") : std::string(),
+                         " failed (", why, "); the test ends before that break");
     }
     std::string describe_runaway() const {
       const auto& g = t_.geo_[group_.front().first];
