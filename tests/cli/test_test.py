@@ -80,7 +80,7 @@ class TestCommand(CrushTestCase):
         # boundary keeps its state after a full Newton step and the contacts settle
         # (docs/event-driven.md, "Contacts that do not settle"). At that displacement the settle
         # squeezes a one-sphere piece (47) out beyond the free travel: it is ejected (the test
-        # ended there as a mechanism before pieces were), and the test goes on to end as a
+        # ended there as a mechanism before such pieces were ejected), and the test goes on to end as a
         # mechanism at 28.8 um, past the cycle.
         d = os.path.join(self.tmp, "paper")
         run_json("pack", "--diameter", "0.6e-3", "--radius", "0.03e-3", "--count", "500", "--seed", "1",

@@ -960,6 +960,7 @@ class event_driven_test {
           eject_loose();
           bool away = false, took_out = false;
           std::string failure;  // why the re-solve failed, if it did
+          std::pair<std::size_t, T> first_runaway{};  // the runaway that led to the last ejection
           do {  // each round that ejects a squeezed piece takes out at least one sub-sphere
             try {
               t_.solve(w_);
@@ -978,9 +979,11 @@ class event_driven_test {
               const bool contact = t_.ev_.broken == broken_bond_rule::contact && !t_.ev_.throw_on_mechanism;
               if (!took_out && !contact) throw;
               if (!took_out) failure = e.what();
+              else std::tie(runaway_sphere_, runaway_jump_) = first_runaway;
               away = true;
               break;
             }
+            if (away) first_runaway = {runaway_sphere_, runaway_jump_};
             took_out = away && eject_squeezed();
           } while (took_out);
           if (away) {  // the new equilibrium lies beyond the linear model: end before these breaks
@@ -1475,9 +1478,11 @@ class event_driven_test {
     // more than the free travel (seated paper's particle, seed 2866207269471624992: the
     // two-sphere piece 112-322 under the top platen, by 0.37 mm, at 18 % of FIRE's peak). That
     // motion takes it out of the grain, as a chip flies off; the main body, unless it runs away
-    // too, carries on. Each piece with a sub-sphere beyond the free travel is taken out (its
-    // contacts open and never close again) and the equilibrium is solved again from the state
-    // before the breaks. Returns whether anything was taken out.
+    // too, carries on. If every sub-sphere beyond the free travel belongs to such a piece, and
+    // none of those pieces rests on the bottom platen, they are taken out (their contacts open
+    // and never close again) and the equilibrium is solved again from the displacements before
+    // the breaks (the other contacts keep the states the settle left them in, as in any settle);
+    // otherwise nothing is. Returns whether anything was taken out.
     bool eject_squeezed() {
       if (t_.ev_.broken != broken_bond_rule::contact || t_.ev_.loose != loose_piece_rule::eject) return false;
       std::uint32_t main = 0;
@@ -1654,7 +1659,7 @@ class event_driven_test {
     std::pair<std::size_t, T> saved_last_{};
     std::vector<std::uint8_t> ejected_, saved_ejected_;  // sub-spheres of loose pieces taken out
     std::vector<std::uint32_t> label_;
-    std::vector<std::uint8_t> piece_touch_;  // per fragment: 1 if it rests on the bottom platen
+    std::vector<std::uint8_t> piece_touch_;  // per fragment label: 1 on the bottom platen (eject_squeezed: 2 runs away)
     std::size_t fragments_ = 1, saved_fragments_ = 1;  // fragments when eject_loose last looked
     std::size_t runaway_sphere_ = 0;
     T runaway_jump_ = T(0);

@@ -186,9 +186,10 @@ TEMPLATE_TEST_CASE("broken bonds as contacts: a chip squeezed out between fricti
   // above the face. Without friction (friction angle 0) the chip's bond breaks in shear once its
   // shear share sin(theta) of the platen force reaches its strength, in compression, so it stays
   // a closed contact. Held then by two frictionless springs whose normals are theta apart, the chip
-  // is in equilibrium only with both unloaded: it slides sideways by about its overlaps over
-  // tan(theta), 50 times them, beyond the free travel (its radius): squeezed out, as the paper's
-  // particle's two-sphere chip 112-322 was (event_driven.hpp, eject_squeezed).
+  // is in equilibrium only with both unloaded (and the cell with it): its top must come down by
+  // the platen's travel D_b = 0.02 r while its distance to sphere 11 stays, so it slides sideways
+  // by about D_b / tan(theta) = r, twice the free travel (its radius rho): squeezed out, as the
+  // paper's particle's two-sphere chip 112-322 was (event_driven.hpp, eject_squeezed).
   const auto cell = event_test::fcc_cell<T>(r);
   auto g = cell;
   REQUIRE(g.centres[11] == vec3<T>(a, a, 2 * a));
