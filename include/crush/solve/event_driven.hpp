@@ -1539,19 +1539,19 @@ class event_driven_test {
       runaway_jump_ = far;
       return far > t_.free_travel_;
     }
-    std::string describe_failure(const std::string& why) const {
+    // The start both mechanism messages share: where it happened and which break group caused it.
+    std::string describe_break_group(const char* lead) const {
       const auto& g = t_.geo_[group_.front().first];
       return detail::cat("event-driven test: the bonded network became a mechanism at a platen displacement of ",
-                         w_.D, " m: the re-solve after breaking bond ", group_.front().first, " (sub-spheres ", g.i,
-                         "-", g.j, ")", group_.size() > 1 ? detail::cat(" and ", group_.size() - 1, " more") : std::string(),
-                         " failed (", why, "); the test ends before that break");
+                         w_.D, " m: ", lead, "breaking bond ", group_.front().first, " (sub-spheres ", g.i, "-", g.j,
+                         ")", group_.size() > 1 ? detail::cat(" and ", group_.size() - 1, " more") : std::string());
+    }
+    std::string describe_failure(const std::string& why) const {
+      return detail::cat(describe_break_group("the re-solve after "), " failed (", why,
+                         "); the test ends before that break");
     }
     std::string describe_runaway() const {
-      const auto& g = t_.geo_[group_.front().first];
-      return detail::cat("event-driven test: the bonded network became a mechanism at a platen displacement of ",
-                         w_.D, " m: breaking bond ", group_.front().first, " (sub-spheres ", g.i, "-", g.j, ")",
-                         group_.size() > 1 ? detail::cat(" and ", group_.size() - 1, " more") : std::string(),
-                         " would move sub-sphere ", runaway_sphere_, " by ", runaway_jump_,
+      return detail::cat(describe_break_group(""), " would move sub-sphere ", runaway_sphere_, " by ", runaway_jump_,
                          " m at fixed displacement, more than the free travel ", t_.free_travel_,
                          " m (a snap-through beyond the linear model); the test ends before that break");
     }
