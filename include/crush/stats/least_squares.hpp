@@ -7,6 +7,7 @@
 #include <crush/stats/detail/ranks.hpp>
 #include <crush/stats/weibull_fit.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
@@ -37,8 +38,10 @@ weibull_fit<T> fit_weibull_ls(std::span<const T> x, std::span<const bool> censor
   std::vector<T> px, py;
   px.reserve(s.failures);
   py.reserve(s.failures);
+  T first_failure = T(0);  // for the message below
   for (std::size_t i = 0; i < n; ++i) {
     if (std::isnan(rank[i])) continue;
+    if (px.empty()) first_failure = x[order[i]];
     const T f = detail::plotting_probability(rank[i], n, positions);
     px.push_back(detail::log_ratio(x[order[i]], s.x_max));
     py.push_back(std::log(-std::log1p(-f)));
@@ -54,9 +57,12 @@ weibull_fit<T> fit_weibull_ls(std::span<const T> x, std::span<const bool> censor
     syy.add(dy * dy);
     sxy.add(dx * dy);
   }
-  if (!(sxx.value() > T(0)))
+  // No scatter is tested on the points themselves: equal points whose mean rounds off them leave
+  // a tiny S_XX > 0 of rounding noise, and a slope of any size and sign (found by fuzz_weibull).
+  const bool scatter = std::any_of(px.begin(), px.end(), [&](T v) { return v != px.front(); });
+  if (!scatter || !(sxx.value() > T(0)))
     throw invalid_argument(crush::detail::cat("Weibull least squares: all ", px.size(), " failures equal ",
-                                              x[order[0]], ": the Weibull modulus is infinite (no scatter)"));
+                                              first_failure, ": the Weibull modulus is infinite (no scatter)"));
   weibull_fit<T> f;
   f.n = n;
   f.failures = s.failures;
@@ -64,6 +70,9 @@ weibull_fit<T> fit_weibull_ls(std::span<const T> x, std::span<const bool> censor
   f.positions = positions;
   f.direction = direction;
   f.m = direction == regression_direction::y_on_x ? sxy.value() / sxx.value() : syy.value() / sxy.value();
+  if (!(std::isfinite(f.m) && f.m > T(0)))
+    throw numerical_error(crush::detail::cat("Weibull least squares: the fitted modulus ", f.m,
+                                             " is not finite and positive in this floating type"));
   f.r_squared = sxy.value() / sxx.value() * (sxy.value() / syy.value());
   // Both lines pass through the centroid: ln(sigma0 / sigma_max) = mean X - mean Y / m.
   f.sigma0 = detail::scale_by_exp(s.x_max, mx - my / f.m);

@@ -38,6 +38,21 @@ TEMPLATE_TEST_CASE("degenerate samples are errors that name the value", "[stats]
                     Contains("at least 2 failures, got 1"));
 }
 
+// fuzz_weibull's find: 15 equal failures among censored values. The failures' mean log ratio
+// rounds off the points, so S_XX was rounding noise > 0 and the slope came out at any size and
+// sign (m <= 0 returned, not thrown); the points themselves have no scatter.
+TEST_CASE("least squares: equal failures whose mean rounds off them are no scatter", "[stats][errors]") {
+  std::vector<double> x = {3.4403005823267404e+161, 2.5526040828816283e+151, 6.091147821999244e+247,
+                           3.7550427921348743e+199};
+  std::vector<bool> censored(4, true);
+  for (int i = 0; i < 15; ++i) x.push_back(4.034880275012215e+175), censored.push_back(false);
+  x.push_back(6.518920448418425e+91), censored.push_back(true);
+  for (const auto pos : {cs::plotting_position::hazen, cs::plotting_position::median_rank, cs::plotting_position::mean_rank})
+    for (const auto dir : {cs::regression_direction::y_on_x, cs::regression_direction::x_on_y})
+      CHECK_THROWS_WITH(cs::fit_weibull_ls(x, censored, pos, dir),
+                        Contains("all 15 failures equal") && Contains("no scatter"));
+}
+
 TEST_CASE("bounds and fit quality refuse what they cannot do", "[stats][errors]") {
   const std::vector<double> x = {1.1, 2.3, 0.9, 1.7, 2.9, 1.4, 2.0};
   const auto f = cs::fit_weibull_mle(x);
