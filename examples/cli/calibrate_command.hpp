@@ -64,6 +64,10 @@ struct calibrate_command {
     sub->add_option("--max-evaluations", search.max_evaluations, "Evaluations of the search in all")
         ->capture_default_str()
         ->check(non_negative_integer);
+    sub->add_option("--max-joint-steps", search.max_joint_steps,
+                    "Newton steps in (SD/Av, Av) together after passes that end off target (0: none)")
+        ->capture_default_str()
+        ->check(non_negative_integer);
     verify_seed_opt = sub->add_option("--verify-seed", verify_seed, "Master seed of the verification (default: --seed + 1)");
     sub->add_option("--verify-tests", search.verify_tests, "Tests of the verification (default: --tests)")
         ->check(non_negative_integer);

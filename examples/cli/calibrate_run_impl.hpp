@@ -248,9 +248,9 @@ int run_calibrate_command(const calibrate_command& c) {
   j["sd_over_mean"] = number(static_cast<double>(r.ratio));
   // achieved_*: the verification on fresh seeds (without it, the search seeds' fit at (Av, SD)).
   const calibration_evaluation<T>* ach = r.verification ? &*r.verification : nullptr;
-  if (!ach)
+  if (!ach)  // the evaluation on the search seeds at the result's (Av, SD): the last one asked there
     for (auto it = r.evaluations.rbegin(); it != r.evaluations.rend(); ++it)
-      if (it->phase == calibration_phase::scale) {
+      if (it->phase != calibration_phase::verify && it->mean == r.mean && it->sd == r.sd) {
         ach = &*it;
         break;
       }
@@ -279,6 +279,7 @@ int run_calibrate_command(const calibrate_command& c) {
                   {"first_error", number(static_cast<double>(r.first_scale_error))},
                   {"iterations", r.scale_iterations}};
   j["passes"] = r.passes;
+  j["joint_steps"] = r.joint_steps;
   j["evaluations"] = r.evaluations.size();
   j["model_calls"] = r.model_calls;
   std::size_t reused = 0;
@@ -296,6 +297,7 @@ int run_calibrate_command(const calibrate_command& c) {
                   {"scan_points", opt.scan_points},
                   {"initial_mean", opt.initial_mean},
                   {"max_evaluations", opt.max_evaluations},
+                  {"max_joint_steps", opt.max_joint_steps},
                   {"solver", c.particle.engine.solver},
                   {"moments", c.particle.engine.moments},
                   {"precision", c.particle.engine.precision}};

@@ -61,6 +61,10 @@ class TestCalibrateUsage(CrushTestCase):
     def test_the_strength_law_is_not_an_option(self):
         self.bad("--target-m", TARGET_M, "--target-sigma0", TARGET_S, "--mean", "5e5", names=("--mean",))
 
+    def test_bad_joint_steps(self):
+        self.bad("--target-m", TARGET_M, "--target-sigma0", TARGET_S, "--max-joint-steps", "-1",
+                 names=("--max-joint-steps",))
+
     def test_bad_range(self):
         self.bad("--target-m", TARGET_M, "--target-sigma0", TARGET_S, "--ratio-min", "2", "--ratio-max", "1",
                  names=("SD/Av",))
@@ -92,6 +96,10 @@ class TestCalibrateRun(CrushTestCase):
         table = rows(os.path.join(out, "calibration.csv"))
         self.assertEqual(len(table), j["evaluations"])
         self.assertEqual(table[-1]["phase"], "verify")
+        # Joint steps in (SD/Av, Av) after the passes: counted, listed as such, 6 allowed by default.
+        self.assertEqual(j["options"]["max_joint_steps"], 6)
+        self.assertEqual(sum(r["phase"] == "joint" for r in table), j["joint_steps"])
+        self.assertLessEqual(j["joint_steps"], 6)
         with open(os.path.join(out, "calibration.json")) as f:
             self.assertEqual(json.load(f)["mean"], j["mean"])
         dirs = sorted(os.listdir(os.path.join(out, "evaluations")))

@@ -14,6 +14,7 @@
 #include <boost/math/tools/toms748_solve.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <concepts>
@@ -85,6 +86,7 @@ struct calibration_options {
   std::size_t max_evaluations = 25;  ///< scan + search evaluations, all passes (not Av steps, not the check)
   std::size_t max_scale_iterations = 6;  ///< evaluations of the Av iteration per pass
   std::size_t max_passes = 3;      ///< r search + Av iteration, repeated while m drifts at the new Av
+  std::size_t max_joint_steps = 6; ///< Newton steps in (ln r, ln Av) together after passes that end off target (0: none)
   double confidence = 0.90;        ///< of the reported bounds (pivotal tables: 0.8, 0.9, 0.95, 0.98)
 
   /// Throws invalid_argument naming the first option out of its domain.
@@ -148,12 +150,13 @@ inline calibration_tolerances tolerances_for(const calibration_options& o, doubl
 }
 
 /// The phase an evaluation belongs to.
-enum class calibration_phase { scan, search, scale, verify };
-/// "scan", "search", "scale" or "verify".
+enum class calibration_phase { scan, search, scale, joint, verify };
+/// "scan", "search", "scale", "joint" or "verify".
 inline constexpr std::string_view name(calibration_phase p) noexcept {
   return p == calibration_phase::scan     ? "scan"
        : p == calibration_phase::search   ? "search"
        : p == calibration_phase::scale    ? "scale"
+       : p == calibration_phase::joint    ? "joint"
                                           : "verify";
 }
 
@@ -223,6 +226,7 @@ struct calibration_result {
   T first_scale_error = std::numeric_limits<T>::quiet_NaN();  ///< sigma_0(Av_1)/sigma_0* - 1 at pass 1's first rescaled Av
   std::size_t scale_iterations = 0; ///< evaluations of the Av iteration in pass 1 (the scaling check)
   std::size_t passes = 0;           ///< passes made (at most calibration_options::max_passes)
+  std::size_t joint_steps = 0;      ///< joint Newton steps in (ln r, ln Av) made after the passes
   // The verification campaign on fresh seeds.
   /// The verification on fresh seeds; empty without calibration_options::verify or without an Av.
   std::optional<calibration_evaluation<T>> verification;
@@ -239,6 +243,56 @@ namespace detail {
 struct calibration_stop {};  // thrown through toms748 when a point meets the tolerance or the budget ends
 
 inline double log_ratio(double a, double b) { return std::log(a / b); }
+
+/// A local linear model of (ln m, ln sigma_0) in (x, y) = (ln r, ln Av), fitted by least squares
+/// to points (x_i, y_i, ln m_i, ln sigma0_i): u = u0 + J (x - x0, y - y0) near (x0, y0).
+struct joint_model {
+  double j[2][2] = {{0, 0}, {0, 0}};  ///< d(ln m, ln sigma_0) / d(ln r, ln Av)
+  double spread = 0;  ///< rms spread of the points along their least-spread direction (ln units)
+  bool ok = false;    ///< at least 3 points spanning both directions
+};
+
+/// Fits u_k = a_k + b_k x + c_k y (k: ln m, ln sigma_0) by ordinary least squares, centred: the
+/// slopes solve the 2x2 normal equations S (b, c) = (S_xu, S_yu) with S the scatter of (x, y).
+/// `spread` is sqrt of S/n's smaller eigenvalue; ok when it is >= min_spread (else the slopes
+/// along that direction are the sampling noise of m and sigma_0 over a too short baseline).
+inline joint_model fit_joint_model(const std::vector<std::array<double, 4>>& pts, double min_spread) {
+  joint_model jm;
+  const double n = static_cast<double>(pts.size());
+  if (pts.size() < 3) return jm;
+  double mx = 0, my = 0, mu[2] = {0, 0};
+  for (const auto& p : pts) {
+    mx += p[0] / n;
+    my += p[1] / n;
+    mu[0] += p[2] / n;
+    mu[1] += p[3] / n;
+  }
+  double sxx = 0, syy = 0, sxy = 0, sxu[2] = {0, 0}, syu[2] = {0, 0};
+  for (const auto& p : pts) {
+    const double dx = p[0] - mx, dy = p[1] - my;
+    sxx += dx * dx;
+    syy += dy * dy;
+    sxy += dx * dy;
+    for (int k = 0; k < 2; ++k) {
+      sxu[k] += dx * (p[2 + k] - mu[k]);
+      syu[k] += dy * (p[2 + k] - mu[k]);
+    }
+  }
+  // Smaller eigenvalue of [[sxx, sxy], [sxy, syy]] / n, in a form that does not cancel.
+  const double half_tr = (sxx + syy) / (2 * n), det_n = (sxx * syy - sxy * sxy) / (n * n);
+  const double lmax = half_tr + std::hypot((sxx - syy) / (2 * n), sxy / n);
+  const double lmin = lmax > 0 ? det_n / lmax : 0;
+  jm.spread = std::sqrt(std::max(lmin, 0.0));
+  if (!(jm.spread >= min_spread)) return jm;
+  const double det = sxx * syy - sxy * sxy;
+  for (int k = 0; k < 2; ++k) {
+    jm.j[k][0] = (syy * sxu[k] - sxy * syu[k]) / det;
+    jm.j[k][1] = (sxx * syu[k] - sxy * sxu[k]) / det;
+  }
+  jm.ok = std::isfinite(jm.j[0][0]) && std::isfinite(jm.j[0][1]) && std::isfinite(jm.j[1][0]) &&
+          std::isfinite(jm.j[1][1]);
+  return jm;
+}
 
 }  // namespace detail
 
@@ -260,6 +314,13 @@ inline double log_ratio(double a, double b) { return std::log(a / b); }
 ///     Converged: both targets met by one evaluation on the search seeds. A later pass that finds
 ///     no r across the target (or runs out of budget, or sees sigma_0 stop responding to Av)
 ///     ends not converged, keeping the evaluation closest to both targets.
+///  3b. Joint steps: passes that end off target (m moves with Av, so each Av step undoes the search
+///     of r) are followed by at most max_joint_steps Newton steps in (ln r, ln Av) together, from
+///     the evaluation closest to both targets, with the Jacobian of (ln m, ln sigma_0) fitted by
+///     least squares to the evaluations nearest it (detail::joint_model). Converged if a step
+///     meets both tolerances; a step that would leave the range of r, or a local model that does
+///     not span both directions or cannot tell m from sigma_0, ends them (said in the message).
+///     Not after a jump of m(r) that does not move with Av: no r near it gives m*.
 ///  4. Verification: one campaign at (Av, SD) with a fresh master seed; its m, sigma_0 and bounds.
 /// A target outside the m range of the searched r at the first Av is reported as unreachable
 /// (status, message, achievable range), never clamped.
@@ -347,18 +408,23 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
   T ratio = std::numeric_limits<T>::quiet_NaN();
   bool searched_ok = false;
   bool budget_out = false;
+  bool jump_stop = false;  // a jump of m(r) that m's drift with Av does not move: no joint steps
   std::string search_note;
   std::optional<calibration_evaluation<T>> last_scale;  // the last Av evaluation of the previous pass
   // Not converged after a later pass (whichever way it ended): the evaluation on the search seeds
   // closest to both targets (the larger of its two misses, each in units of its tolerance) becomes
   // the result, not necessarily the last pass's point.
-  auto keep_best = [&] {
-    auto miss = [&](const calibration_evaluation<T>& e) {
-      return std::max(std::abs(m_error(e)) / tol_m, std::abs(static_cast<double>(e.fit.sigma0) / s_star - 1) / tol_s);
-    };
+  auto miss = [&](const calibration_evaluation<T>& e) {
+    return std::max(std::abs(m_error(e)) / tol_m, std::abs(static_cast<double>(e.fit.sigma0) / s_star - 1) / tol_s);
+  };
+  auto closest = [&] {
     const calibration_evaluation<T>* best = nullptr;
     for (const auto& e : res.evaluations)
       if (e.phase != calibration_phase::verify && (!best || miss(e) < miss(*best))) best = &e;
+    return best;
+  };
+  auto keep_best = [&] {
+    const calibration_evaluation<T>* best = closest();
     res.mean = best->mean;
     res.sd = best->sd;
     res.ratio = best->ratio;
@@ -619,7 +685,10 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
       res.message = search_note;
       // If m did not move with Av, a search at the new Av meets the same jump: stop here.
       // If it did (the law is not homogeneous in Av), the curve at the new Av is another one.
-      if (drift <= tol_m) break;
+      if (drift <= tol_m) {
+        jump_stop = true;
+        break;
+      }
       res.message += detail::cat("; at the final Av m is ", static_cast<double>(at.fit.m), " (", static_cast<double>(chosen.fit.m),
                                  " at the searched Av), after ", pass, pass == 1 ? " pass" : " passes");
     } else {
@@ -630,7 +699,112 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
     last_scale = at;
   }
 
-  if (res.status == calibration_status::not_converged && res.passes > 1) res.message += "; " + keep_best();
+  // ---- 3b. joint Newton steps in (ln r, ln Av) ----
+  if (res.status == calibration_status::not_converged && !jump_stop && opt.max_joint_steps > 0) {
+    // The local model: the joint_points evaluations on the search seeds nearest the closest one
+    // in (ln r, ln Av) (3 slopes and an intercept per output need >= 3; 6 leave 3 for the noise).
+    // Its least-spread direction must span >= min_joint_spread = 1 % in ln units. Trust region: a
+    // step goes at most grow x (joint_margin_r in ln r, joint_margin_av in ln Av) beyond the box
+    // of those points (on the paper's particle the passes' Av steps were 3-8 %, and m(r) is near
+    // linear in ln r over a quarter); grow doubles after a shortened step that came closer to
+    // the targets and halves after a step that did not.
+    constexpr std::size_t joint_points = 6;
+    constexpr double min_joint_spread = 0.01, joint_margin_r = 0.25, joint_margin_av = 0.2;
+    double grow = 1;
+    const double la = std::log(opt.ratio_min), lb = std::log(opt.ratio_max);
+    std::string note;
+    bool met = false;
+    for (std::size_t k = 0; k < opt.max_joint_steps && !met; ++k) {
+      const calibration_evaluation<T> b = *closest();
+      const double x0 = std::log(static_cast<double>(b.ratio)), y0 = std::log(static_cast<double>(b.mean));
+      std::vector<std::pair<double, std::array<double, 4>>> near;  // (distance, point)
+      for (const auto& e : res.evaluations) {
+        if (e.phase == calibration_phase::verify || e.seed != opt.seed || e.tests != opt.tests) continue;
+        const double x = std::log(static_cast<double>(e.ratio)), y = std::log(static_cast<double>(e.mean));
+        if (std::any_of(near.begin(), near.end(), [&](const auto& q) {
+              return std::abs(q.second[0] - x) <= 1e-9 && std::abs(q.second[1] - y) <= 1e-9;
+            }))
+          continue;  // the same point asked for twice (cached)
+        near.push_back({std::hypot(x - x0, y - y0),
+                        {x, y, std::log(static_cast<double>(e.fit.m)), std::log(static_cast<double>(e.fit.sigma0))}});
+      }
+      std::sort(near.begin(), near.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+      if (near.size() > joint_points) near.resize(joint_points);
+      std::vector<std::array<double, 4>> pts;
+      for (const auto& q : near) pts.push_back(q.second);
+      const detail::joint_model jm = detail::fit_joint_model(pts, min_joint_spread);
+      if (!jm.ok) {
+        note = detail::cat("the ", pts.size(), " evaluations nearest the closest one span ", jm.spread,
+                           " in their least-spread direction of (ln SD/Av, ln Av), below ", min_joint_spread);
+        break;
+      }
+      // Newton: J (dx, dy) = (ln m* - ln m_b, ln s* - ln s_b).
+      const double fm = std::log(m_star) - std::log(static_cast<double>(b.fit.m));
+      const double fs = std::log(s_star) - std::log(static_cast<double>(b.fit.sigma0));
+      const double det = jm.j[0][0] * jm.j[1][1] - jm.j[0][1] * jm.j[1][0];
+      const double scale = std::hypot(jm.j[0][0], jm.j[0][1]) * std::hypot(jm.j[1][0], jm.j[1][1]);
+      if (!(std::abs(det) > 1e-3 * scale)) {
+        note = detail::cat("the local model cannot tell m from sigma_0 (d(ln m, ln sigma_0)/d(ln SD/Av, ln Av) = [[",
+                           jm.j[0][0], ", ", jm.j[0][1], "], [", jm.j[1][0], ", ", jm.j[1][1], "]])");
+        break;
+      }
+      const double nx = (jm.j[1][1] * fm - jm.j[0][1] * fs) / det, ny = (jm.j[0][0] * fs - jm.j[1][0] * fm) / det;
+      // Trust region: the box of the model's points, widened by the margins (interpolation is
+      // trusted, extrapolation only so far); the step is shortened to it, its direction kept.
+      double box[2][2] = {{x0, x0}, {y0, y0}};
+      for (const auto& q : pts)
+        for (int c = 0; c < 2; ++c) {
+          box[c][0] = std::min(box[c][0], q[c]);
+          box[c][1] = std::max(box[c][1], q[c]);
+        }
+      auto room = [](double from, double d, const double (&lim)[2], double margin) {
+        const double to = d > 0 ? lim[1] + margin : lim[0] - margin;
+        return d == 0 ? 1.0 : std::min(1.0, (to - from) / d);
+      };
+      const double shrink =
+          std::min(room(x0, nx, box[0], grow * joint_margin_r), room(y0, ny, box[1], grow * joint_margin_av));
+      const double x1 = x0 + shrink * nx, y1 = y0 + shrink * ny;
+      if (x1 < la - 1e-12 || x1 > lb + 1e-12) {
+        note = detail::cat("the Newton step asks SD/Av = ", std::exp(x0 + nx), " at Av ", std::exp(y0 + ny),
+                           " Pa, outside the range [", opt.ratio_min, ", ", opt.ratio_max, "]");
+        break;
+      }
+      if (std::any_of(pts.begin(), pts.end(),
+                      [&](const auto& q) { return std::abs(q[0] - x1) <= 1e-9 && std::abs(q[1] - y1) <= 1e-9; })) {
+        note = "the joint step returned to an evaluated point";
+        break;
+      }
+      const T av = static_cast<T>(std::exp(y1));
+      const T r = x1 >= lb ? static_cast<T>(opt.ratio_max) : x1 <= la ? static_cast<T>(opt.ratio_min)
+                                                                      : static_cast<T>(std::exp(x1));
+      const calibration_evaluation<T> e = evaluate(av, av * r, opt.seed, opt.tests, calibration_phase::joint, res.passes);
+      ++res.joint_steps;
+      if (miss(e) < miss(b)) {
+        if (shrink < 1) grow *= 2;
+      } else {
+        grow /= 2;
+      }
+      met = std::abs(m_error(e)) <= tol_m && std::abs(static_cast<double>(e.fit.sigma0) / s_star - 1) <= tol_s;
+      if (met) {
+        res.status = calibration_status::converged;
+        res.mean = e.mean;
+        res.sd = e.sd;
+        res.ratio = e.ratio;
+        res.search_m = e.fit.m;
+        res.search_sigma0 = e.fit.sigma0;
+        res.message = detail::cat("converged after ", res.passes, res.passes == 1 ? " pass" : " passes", " and ",
+                                  res.joint_steps, res.joint_steps == 1 ? " joint step" : " joint steps",
+                                  " in (SD/Av, Av) (before them: ", res.message, ")");
+      }
+    }
+    if (!met && (res.joint_steps > 0 || !note.empty()))
+      res.message += detail::cat("; ", res.joint_steps, res.joint_steps == 1 ? " joint step" : " joint steps",
+                                 " in (SD/Av, Av)", note.empty() ? std::string(" did not meet both targets")
+                                                                 : ", then " + note);
+  }
+
+  if (res.status == calibration_status::not_converged && (res.passes > 1 || res.joint_steps > 0))
+    res.message += "; " + keep_best();
 
   // ---- 4. verification on fresh seeds ----
   if (opt.verify && std::isfinite(static_cast<double>(res.mean))) {

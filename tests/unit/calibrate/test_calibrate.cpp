@@ -176,6 +176,70 @@ TEST_CASE("calibrate: m drifting with Av is searched again at the new Av", "[cal
   CHECK(std::abs(double(r.search_sigma0) / 2.9e6 - 1) <= r.tolerance.sigma0);
 }
 
+TEST_CASE("calibrate: joint steps converge where the alternation of r and Av diverges", "[calibrate]") {
+  // m = 3.2 r^-0.8 (Av/500 kPa)^-0.6 kappa and sigma_0 = 5.8 Av r^-1.5 eta^(1/m): both depend on
+  // both. Per pass, the search of r at fixed Av and the Av step at fixed r are one Gauss-Seidel
+  // sweep on the log-linear system J (ln r, ln Av) = const with J = [[-0.8, -0.6], [-1.5, 1]]:
+  // the error is multiplied by J12 J21 / (J11 J22) = (-0.6)(-1.5)/((-0.8)(1)) = -1.125 per pass,
+  // so from Av = 200 kPa the passes move away from the answer (r = 1, Av = 500 kPa for
+  // kappa = eta = 1). A Newton step on a least-squares model of the evaluations is exact for
+  // ln m (ln kappa is a constant) and nearly so for ln sigma_0 (the eta^(1/m) term).
+  auto law = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
+    const double r = sd / mean;
+    return weibull_strengths(5.8 * mean * std::pow(r, -1.5), 3.2 * std::pow(r, -0.8) * std::pow(mean / 500e3, -0.6),
+                             seed, n);
+  };
+  const calibration_target<double> target{3.2, 2.9e6};
+  calibration_options o;
+  o.initial_mean = 200e3;
+  o.max_joint_steps = 0;
+  const auto alt = calibrate(target, o, law);
+  INFO(alt.message);
+  CHECK(alt.status == calibration_status::not_converged);
+  CHECK(alt.joint_steps == 0);
+  CHECK(alt.passes == o.max_passes);
+
+  o.max_joint_steps = calibration_options{}.max_joint_steps;  // the default
+  const auto r = calibrate(target, o, law);
+  INFO(r.message);
+  REQUIRE(r.status == calibration_status::converged);
+  CHECK(r.joint_steps >= 1);
+  CHECK(r.joint_steps <= o.max_joint_steps);
+  CHECK_THAT(r.message, Catch::Contains("joint step"));
+  // The passes are the same evaluations as without joint steps; the joint ones come after them.
+  std::size_t joint = 0;
+  for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
+    const auto& e = r.evaluations[i];
+    if (e.phase == calibration_phase::joint) {
+      ++joint;
+      CHECK(e.seed == o.seed);  // on the search seeds (common random numbers)
+    } else if (e.phase != calibration_phase::verify) {
+      REQUIRE(i < alt.evaluations.size());
+      CHECK(e.mean == alt.evaluations[i].mean);
+      CHECK(e.sd == alt.evaluations[i].sd);
+    }
+  }
+  CHECK(joint == r.joint_steps);
+  CHECK(std::abs(std::log(r.search_m / 3.2)) <= r.tolerance.m);
+  CHECK(std::abs(r.search_sigma0 / 2.9e6 - 1) <= r.tolerance.sigma0);
+  // Against the exact answer on the search seeds: with (kappa, eta) the fit of seed 1's Exp(1)
+  // sample, ln(3.2 kappa) - 0.8 x - 0.6 y = ln m* and ln(5.8 Av_ref) + y - 1.5 x + ln(eta)/m = ln s*
+  // (x = ln r, y = ln(Av/Av_ref), m = m*/kappa at the answer). The calibrated point misses m* and
+  // sigma_0* by at most (tol_m, tol_s) in logs, so it is off by |J^-1| (tol_m, tol_s) with
+  // J^-1 = [[1, 0.6], [1.5, -0.8]] / (-1.7); 10 % more for the eta term's slope (|ln eta| <= 0.24
+  // at 4 sd, times 0.8/m = 0.25: <= 0.06 against J's 1.5).
+  const auto unit = weibull_strengths(1.0, 1.0, o.seed, o.tests);
+  const auto fe = stats::fit_weibull_mle(std::span<const double>(unit));
+  const double kappa = fe.m, ln_eta = std::log(fe.sigma0);
+  const double b1 = std::log(3.2 / (3.2 * kappa)), b2 = std::log(2.9e6 / (5.8 * 500e3)) - ln_eta * kappa / 3.2;
+  // -0.8 x - 0.6 y = b1, -1.5 x + y = b2
+  const double x_true = (b1 * 1 - (-0.6) * b2) / -1.7, y_true = ((-0.8) * b2 - (-1.5) * b1) / -1.7;
+  const double tm = r.tolerance.m, ts = 1.01 * r.tolerance.sigma0;
+  CHECK(std::abs(std::log(r.ratio) - x_true) <= 1.1 * (tm + 0.6 * ts) / 1.7);
+  CHECK(std::abs(std::log(r.mean / 500e3) - y_true) <= 1.1 * (1.5 * tm + 0.8 * ts) / 1.7);
+  REQUIRE(r.verification);
+}
+
 TEST_CASE("calibrate: a non-monotone curve is said so, and a crossing is found", "[calibrate]") {
   // m(r) = 4 + 2 sin(3 ln r): crosses m* = 4.5 several times over [0.1, 3].
   auto wavy = [](double mean, double sd, std::uint64_t seed, std::size_t n) {
@@ -319,6 +383,9 @@ TEST_CASE("calibrate: a target that m's drift with Av puts out of reach keeps th
   CHECK(r.status == calibration_status::not_converged);
   CHECK_THAT(r.message, Catch::Contains("the evaluation closest to both targets is kept"));
   CHECK(r.passes == 2);
+  // No joint step either: at sigma_0* (Av ~ 500 kPa) m* needs r beyond the range's end.
+  CHECK_THAT(r.message, Catch::Contains("outside the range"));
+  CHECK(r.joint_steps == 0);
   auto miss = [&](const calibration_evaluation<double>& e) {
     return std::max(std::abs(std::log(e.fit.m / 3.2)) / r.tolerance.m, std::abs(e.fit.sigma0 / 2.9e6 - 1) / r.tolerance.sigma0);
   };
