@@ -136,6 +136,34 @@ class TestCalibrateRun(CrushTestCase):
         self.assertIn("verification", so3)
         self.assertIn("(resumed)", so3)
 
+    def test_joint_steps_after_passes_off_target(self):
+        # Tolerances far below the sampling noise of 12 tests (m 1 %, sigma_0 0.5 %): the passes end
+        # off target, and the joint steps in (SD/Av, Av) follow on the search seeds.
+        out = os.path.join(self.tmp, "joint")
+        tight = [a for a in FAST]
+        tight[tight.index("--m-tolerance") + 1] = "0.01"
+        tight[tight.index("--sigma0-tolerance") + 1] = "0.005"
+        rc, so, se = run("calibrate", *GRAIN, *tight, "--out", out, "--json", "--target-m", TARGET_M,
+                         "--target-sigma0", TARGET_S)
+        self.assertIn(rc, (0, 1), se)
+        j = json.loads(so)
+        self.assertGreaterEqual(j["joint_steps"], 1, j["message"])
+        self.assertLessEqual(j["joint_steps"], 6)
+        self.assertIn("joint step", j["message"])
+        table = rows(os.path.join(out, "calibration.csv"))
+        phases = [r["phase"] for r in table]
+        self.assertEqual(phases.count("joint"), j["joint_steps"])
+        first = phases.index("joint")  # after the passes, before the verification
+        self.assertTrue(all(p == "joint" for p in phases[first:-1]), phases)
+        self.assertEqual(phases[-1], "verify")
+        for r in table[first:-1]:
+            self.assertEqual(r["seed"], "1")  # the search seeds
+        # The result is an evaluation on the search seeds: the converged step, or the closest one.
+        searched = [e for e in j["evaluation_list"] if e["phase"] != "verify"]
+        self.assertTrue(any(e["mean"] == j["mean"] and e["sd"] == j["sd"] for e in searched))
+        if j["status"] == "not_converged":
+            self.assertIn("closest to both targets", j["message"])
+
     def test_unreachable_target_from_a_strength_file(self):
         # Strengths of a Weibull law with m = 60: no SD/Av in [0.3, 2] makes the grain that regular.
         rnd = random.Random(5)

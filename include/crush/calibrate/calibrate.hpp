@@ -702,7 +702,8 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
   // ---- 3b. joint Newton steps in (ln r, ln Av) ----
   if (res.status == calibration_status::not_converged && !jump_stop && opt.max_joint_steps > 0) {
     // The local model: the joint_points evaluations on the search seeds nearest the closest one
-    // in (ln r, ln Av) (3 slopes and an intercept per output need >= 3; 6 leave 3 for the noise).
+    // in (ln r, ln Av) (2 slopes and an intercept per output need >= 3; 6 leave 3 for the noise),
+    // and more, nearest first, until they span both directions.
     // Its least-spread direction must span >= min_joint_spread = 1 % in ln units. Trust region: a
     // step goes at most grow x (joint_margin_r in ln r, joint_margin_av in ln Av) beyond the box
     // of those points (on the paper's particle the passes' Av steps were 3-8 %, and m(r) is near
@@ -729,12 +730,17 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
                         {x, y, std::log(static_cast<double>(e.fit.m)), std::log(static_cast<double>(e.fit.sigma0))}});
       }
       std::sort(near.begin(), near.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
-      if (near.size() > joint_points) near.resize(joint_points);
+      // The nearest joint_points, and further ones (nearest first) while they do not span both
+      // directions (an Av iteration's series lies on one line of constant r).
       std::vector<std::array<double, 4>> pts;
-      for (const auto& q : near) pts.push_back(q.second);
-      const detail::joint_model jm = detail::fit_joint_model(pts, min_joint_spread);
+      detail::joint_model jm;
+      for (const auto& q : near) {
+        pts.push_back(q.second);
+        if (pts.size() < joint_points && pts.size() < near.size()) continue;
+        if ((jm = detail::fit_joint_model(pts, min_joint_spread)).ok) break;
+      }
       if (!jm.ok) {
-        note = detail::cat("the ", pts.size(), " evaluations nearest the closest one span ", jm.spread,
+        note = detail::cat("the ", pts.size(), " evaluations on the search seeds span ", jm.spread,
                            " in their least-spread direction of (ln SD/Av, ln Av), below ", min_joint_spread);
         break;
       }
@@ -797,7 +803,9 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
                                   " in (SD/Av, Av) (before them: ", res.message, ")");
       }
     }
-    if (!met && (res.joint_steps > 0 || !note.empty()))
+    if (!met && res.joint_steps == 0 && !note.empty())
+      res.message += "; no joint step in (SD/Av, Av): " + note;
+    else if (!met && res.joint_steps > 0)
       res.message += detail::cat("; ", res.joint_steps, res.joint_steps == 1 ? " joint step" : " joint steps",
                                  " in (SD/Av, Av)", note.empty() ? std::string(" did not meet both targets")
                                                                  : ", then " + note);

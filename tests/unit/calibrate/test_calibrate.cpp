@@ -15,6 +15,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -174,6 +175,32 @@ TEST_CASE("calibrate: m drifting with Av is searched again at the new Av", "[cal
   CHECK(r.passes >= 2);
   CHECK(std::abs(std::log(double(r.search_m) / 3.2)) <= r.tolerance.m);
   CHECK(std::abs(double(r.search_sigma0) / 2.9e6 - 1) <= r.tolerance.sigma0);
+}
+
+TEST_CASE("calibrate: the joint steps' local model recovers a linear law and refuses points on a line",
+          "[calibrate]") {
+  // u = (ln m, ln sigma_0) = a + J (x, y) exactly: least squares returns J to rounding.
+  const double j[2][2] = {{-0.8, -0.6}, {-1.5, 1.0}};
+  auto point = [&](double x, double y) {
+    return std::array<double, 4>{x, y, 1.2 + j[0][0] * x + j[0][1] * y, 15.0 + j[1][0] * x + j[1][1] * y};
+  };
+  std::vector<std::array<double, 4>> pts{point(0, 0), point(0.3, 0.01), point(-0.2, 0.05), point(0.1, -0.04)};
+  const auto jm = detail::fit_joint_model(pts, 0.01);
+  REQUIRE(jm.ok);
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) CHECK(jm.j[a][b] == Approx(j[a][b]).margin(1e-12));
+  CHECK(jm.spread > 0.01);
+  // An Av iteration's series: one r, several Av. No slope in r can be told from it.
+  std::vector<std::array<double, 4>> line{point(0.1, 0), point(0.1, 0.05), point(0.1, 0.1), point(0.1, 0.2)};
+  const auto jl = detail::fit_joint_model(line, 0.01);
+  CHECK_FALSE(jl.ok);
+  CHECK(jl.spread < 1e-12);
+  // A short baseline: the least-spread direction spans 0.005 (rms) < 0.01.
+  std::vector<std::array<double, 4>> thin{point(0, 0), point(0.3, 0.005), point(0.6, 0), point(0.3, -0.005)};
+  const auto jt = detail::fit_joint_model(thin, 0.01);
+  CHECK_FALSE(jt.ok);
+  CHECK(jt.spread == Approx(std::sqrt(2 * 0.005 * 0.005 / 4)).epsilon(1e-9));
+  CHECK_FALSE(detail::fit_joint_model({point(0, 0), point(1, 1)}, 0.0).ok);  // 2 points: 3 unknowns
 }
 
 TEST_CASE("calibrate: joint steps converge where the alternation of r and Av diverges", "[calibrate]") {
