@@ -83,7 +83,7 @@ struct calibration_options {
   double m_tolerance = 0;          ///< |m(r)/m* - 1| accepted in the search of r (0: derived)
   double sigma0_tolerance = 0;     ///< |sigma_0(Av)/sigma_0* - 1| accepted in the scaling check (0: derived)
   double ratio_tolerance = 0;      ///< the search stops when the bracket of ln r is this narrow (0: the m tolerance)
-  std::size_t max_evaluations = 25;  ///< scan + search evaluations, all passes (not Av steps, not the check)
+  std::size_t max_evaluations = 25;  ///< scan + search evaluations, all passes (not Av steps, joint steps or the check)
   std::size_t max_scale_iterations = 6;  ///< evaluations of the Av iteration per pass
   std::size_t max_passes = 3;      ///< r search + Av iteration, repeated while m drifts at the new Av
   std::size_t max_joint_steps = 6; ///< Newton steps in (ln r, ln Av) together after passes that end off target (0: none)
