@@ -110,6 +110,27 @@ class TestCommand(CrushTestCase):
         self.assertIn("failed (event-driven test: the contacts do not settle", r["stop_detail"])
         self.assertGreater(r["peak_force"], 0)
 
+    def test_event_removed_failed_resolve_ends_as_mechanism(self):
+        # Broken bonds removed (the default) on the paper's particle at SD/Av = 2.03, test 167 of
+        # master seed 1 (a 300-test calibration's evaluation at Av 500 kPa, SD 1017350.89 Pa): the
+        # re-solve after breaking bond 52 at D = 27.2 um finds the network singular in a loaded
+        # direction. That stopped the test, and the calibration's campaign, with
+        # crush::mechanism_error; now the test ends before that break as a mechanism, its peak so
+        # far kept, as with broken bonds as contacts (docs/event-driven.md, "Squeezed-out pieces").
+        d = os.path.join(self.tmp, "paper")
+        run_json("pack", "--diameter", "0.6e-3", "--radius", "0.03e-3", "--count", "500", "--seed", "1",
+                 "--out", d, "--json")
+        r = run_json("test", "--spheres", os.path.join(d, "spheres.csv"), "--bonds", os.path.join(d, "bonds.csv"),
+                     "--solver", "event", "--moments", "--mean", "5e5", "--sd", "1017350.8889571852",
+                     "--max-strain", "0.3", "--seed", "11328397237017711508", "--json")
+        self.assertEqual(r["stop_reason"], "mechanism")
+        self.assertIn("a platen displacement of 2.7227", r["stop_detail"])
+        self.assertIn("failed (event-driven test: the stiffness matrix is singular in a loaded direction",
+                      r["stop_detail"])
+        self.assertIn("the test ends before that break", r["stop_detail"])
+        self.assertGreater(r["peak_force"], 0)
+        self.assertLess(r["displacement_at_peak"], 2.7227e-5)
+
     def test_recorders(self):
         curve = os.path.join(self.tmp, "curve.csv")
         events = os.path.join(self.tmp, "events.csv")

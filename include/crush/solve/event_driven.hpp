@@ -972,12 +972,17 @@ class event_driven_test {
               }
             } catch (const numerical_error& e) {
               // After an ejection: what was taken out held the main body up, and the runaway
-              // before stands. With broken bonds as contacts, a re-solve that fails (a loaded soft
-              // mode, contacts that do not settle) ends the test before these breaks, as a
-              // mechanism: a campaign keeps the test's peak so far (docs/event-driven.md,
-              // "Squeezed-out pieces"). Otherwise the error is the caller's.
-              const bool contact = t_.ev_.broken == broken_bond_rule::contact && !t_.ev_.throw_on_mechanism;
-              if (!took_out && !contact) throw;
+              // before stands. A re-solve that fails ends the test before these breaks, as a
+              // mechanism, so that a campaign keeps the test's peak so far (docs/event-driven.md,
+              // "Squeezed-out pieces"): with broken bonds as contacts any failure (a loaded soft
+              // mode, contacts that do not settle), with bonds removed a loaded soft mode
+              // (mechanism_error: the breaks left the network singular in a loaded direction;
+              // paper's particle, SD/Av 2.03, seed 11328397237017711508, at 27.2 um). Otherwise,
+              // or with throw_on_mechanism, the error is the caller's.
+              const bool soft = !t_.ev_.throw_on_mechanism &&
+                                (t_.ev_.broken == broken_bond_rule::contact ||
+                                 dynamic_cast<const mechanism_error*>(&e) != nullptr);
+              if (!took_out && !soft) throw;
               if (!took_out) failure = e.what();
               else std::tie(runaway_sphere_, runaway_jump_) = first_runaway;
               away = true;
