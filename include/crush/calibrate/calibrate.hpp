@@ -704,14 +704,18 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
     // The local model: the joint_points evaluations on the search seeds nearest the closest one
     // in (ln r, ln Av) (2 slopes and an intercept per output need >= 3; 6 leave 3 for the noise),
     // and more, nearest first, until they span both directions.
-    // Its least-spread direction must span >= min_joint_spread = 1 % in ln units. Trust region: a
-    // step goes at most grow x (joint_margin_r in ln r, joint_margin_av in ln Av) beyond the box
-    // of those points (on the paper's particle the passes' Av steps were 3-8 %, and m(r) is near
-    // linear in ln r over a quarter); grow doubles after a shortened step that came closer to
-    // the targets and halves after a step that did not.
+    // Its least-spread direction must span >= min_joint_spread = 1 % in ln units. Trust region,
+    // in units u = max(|d ln r| / joint_margin_r, |d ln Av| / joint_margin_av): a step goes at
+    // most grow u beyond the box of those points (on the paper's particle the passes' Av steps
+    // were 3-8 %, and m(r) is near linear in ln r over a quarter), and at most `limit` u in all;
+    // after a step that came closer to the targets, grow and limit double if it was shortened;
+    // after one that did not, grow halves and limit becomes half that step's length (inside the
+    // box only this shortens the next step). Below min_joint_step u the steps stop.
     constexpr std::size_t joint_points = 6;
     constexpr double min_joint_spread = 0.01, joint_margin_r = 0.25, joint_margin_av = 0.2;
-    double grow = 1;
+    constexpr double min_joint_step = 1e-3;  // u: 0.025 % in r, 0.02 % in Av
+    double grow = 1, limit = std::numeric_limits<double>::infinity();
+    auto length = [&](double dx, double dy) { return std::max(std::abs(dx) / joint_margin_r, std::abs(dy) / joint_margin_av); };
     const double la = std::log(opt.ratio_min), lb = std::log(opt.ratio_max);
     std::string note;
     bool met = false;
@@ -767,8 +771,14 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
         const double to = d > 0 ? lim[1] + margin : lim[0] - margin;
         return d == 0 ? 1.0 : std::min(1.0, (to - from) / d);
       };
-      const double shrink =
-          std::min(room(x0, nx, box[0], grow * joint_margin_r), room(y0, ny, box[1], grow * joint_margin_av));
+      const double full = length(nx, ny);
+      const double shrink = std::min({room(x0, nx, box[0], grow * joint_margin_r),
+                                      room(y0, ny, box[1], grow * joint_margin_av), full > 0 ? limit / full : 1.0});
+      if (!(shrink * full >= min_joint_step)) {
+        note = detail::cat("the trust region shrank to a step of ", shrink * full, " (units of ", joint_margin_r,
+                           " in ln SD/Av, ", joint_margin_av, " in ln Av) without a step that came closer");
+        break;
+      }
       const double x1 = x0 + shrink * nx, y1 = y0 + shrink * ny;
       if (x1 < la - 1e-12 || x1 > lb + 1e-12) {
         note = detail::cat("the Newton step asks SD/Av = ", std::exp(x0 + nx), " at Av ", std::exp(y0 + ny),
@@ -786,9 +796,10 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
       const calibration_evaluation<T> e = evaluate(av, av * r, opt.seed, opt.tests, calibration_phase::joint, res.passes);
       ++res.joint_steps;
       if (miss(e) < miss(b)) {
-        if (shrink < 1) grow *= 2;
+        if (shrink < 1) grow *= 2, limit *= 2;
       } else {
         grow /= 2;
+        limit = 0.5 * shrink * full;
       }
       met = std::abs(m_error(e)) <= tol_m && std::abs(static_cast<double>(e.fit.sigma0) / s_star - 1) <= tol_s;
       if (met) {
