@@ -719,8 +719,22 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
     const double la = std::log(opt.ratio_min), lb = std::log(opt.ratio_max);
     std::string note;
     bool met = false;
+    auto accept = [&](const calibration_evaluation<T>& e) {
+      res.status = calibration_status::converged;
+      res.mean = e.mean;
+      res.sd = e.sd;
+      res.ratio = e.ratio;
+      res.search_m = e.fit.m;
+      res.search_sigma0 = e.fit.sigma0;
+    };
     for (std::size_t k = 0; k < opt.max_joint_steps && !met; ++k) {
       const calibration_evaluation<T> b = *closest();
+      if (miss(b) <= 1) {  // an evaluation of the passes met both targets already (not the last one)
+        accept(b);
+        met = true;
+        res.message = detail::cat("converged: evaluation ", b.number, " met both targets (before: ", res.message, ")");
+        break;
+      }
       const double x0 = std::log(static_cast<double>(b.ratio)), y0 = std::log(static_cast<double>(b.mean));
       std::vector<std::pair<double, std::array<double, 4>>> near;  // (distance, point)
       for (const auto& e : res.evaluations) {
@@ -803,12 +817,7 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
       }
       met = std::abs(m_error(e)) <= tol_m && std::abs(static_cast<double>(e.fit.sigma0) / s_star - 1) <= tol_s;
       if (met) {
-        res.status = calibration_status::converged;
-        res.mean = e.mean;
-        res.sd = e.sd;
-        res.ratio = e.ratio;
-        res.search_m = e.fit.m;
-        res.search_sigma0 = e.fit.sigma0;
+        accept(e);
         res.message = detail::cat("converged after ", res.passes, res.passes == 1 ? " pass" : " passes", " and ",
                                   res.joint_steps, res.joint_steps == 1 ? " joint step" : " joint steps",
                                   " in (SD/Av, Av) (before them: ", res.message, ")");

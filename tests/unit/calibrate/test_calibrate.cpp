@@ -203,6 +203,34 @@ TEST_CASE("calibrate: the joint steps' local model recovers a linear law and ref
   CHECK_FALSE(detail::fit_joint_model({point(0, 0), point(1, 1)}, 0.0).ok);  // 2 points: 3 unknowns
 }
 
+TEST_CASE("calibrate: an evaluation of the passes that met both targets is the answer", "[calibrate]") {
+  // m = 3.2 r^-0.8 kappa (Av plays no part), sigma_0 = c Av eta^(1/m), 5 % higher above 500.5 kPa.
+  // c puts sigma_0 at the first Av (500 kPa) 0.1 % below sigma_0* (tol_s is 0.48 %: the eta^(1/m)
+  // of the searched r differs from eta^(1/m*) by |ln eta| tol_m / m* ~ 2e-4). The search of r
+  // meets m* there; the Av step goes 0.1 % up, past the jump: sigma_0 5 % off, and with one Av
+  // evaluation allowed the passes end off target. The search's evaluation met both: it is kept,
+  // converged, without a joint step.
+  const auto unit = weibull_strengths(1.0, 1.0, 1, 300);
+  const double ln_eta = std::log(stats::fit_weibull_mle(std::span<const double>(unit)).sigma0);
+  const double c = 0.999 * 2.9e6 / (500e3 * std::exp(ln_eta / 3.2));
+  auto law = [&](double mean, double sd, std::uint64_t seed, std::size_t n) {
+    return weibull_strengths(c * mean * (mean > 500.5e3 ? 1.05 : 1.0), 3.2 * std::pow(sd / mean, -0.8), seed, n);
+  };
+  calibration_options o;
+  o.max_scale_iterations = 1;
+  const auto r = calibrate(calibration_target<double>{3.2, 2.9e6}, o, law);
+  INFO(r.message);
+  REQUIRE(r.status == calibration_status::converged);
+  CHECK_THAT(r.message, Catch::Contains("met both targets"));
+  CHECK_THAT(r.message, Catch::Contains("sigma_0 did not reach"));  // what the passes said
+  CHECK(r.joint_steps == 0);
+  CHECK(r.mean == 500e3);
+  CHECK(std::abs(std::log(r.search_m / 3.2)) <= r.tolerance.m);
+  CHECK(std::abs(r.search_sigma0 / 2.9e6 - 1) <= r.tolerance.sigma0);
+  REQUIRE(r.verification);
+  CHECK(r.verification->mean == r.mean);
+}
+
 TEST_CASE("calibrate: joint steps converge where the alternation of r and Av diverges", "[calibrate]") {
   // m = 3.2 r^-0.8 (Av/500 kPa)^-0.6 kappa and sigma_0 = 5.8 Av r^-1.5 eta^(1/m): both depend on
   // both. Per pass, the search of r at fixed Av and the Av step at fixed r are one Gauss-Seidel
