@@ -49,6 +49,7 @@ cp fuzz/seeds/cli/*.txt "$corpus/fuzz_cli/"
 cp fuzz/seeds/stl/* "$corpus/fuzz_stl/"
 cp fuzz/seeds/weibull/* "$corpus/fuzz_weibull/"
 cp fuzz/seeds/agglomerate/* "$corpus/fuzz_agglomerate_csv/"
+cp fuzz/seeds/obj/* "$corpus/fuzz_obj/"
 /usr/bin/env python3 - "$corpus" <<'EOF'
 # Small meshes (a tetrahedron, a cube with quads and negative indices) and Weibull samples as
 # raw numbers: byte 0 the flags of fuzz_weibull.cpp, then little-endian doubles or floats.

@@ -410,6 +410,9 @@ class mesh_shape {
         for (int sgn : {-1, 1}) {
           V p = best_p;
           p[axis] += static_cast<T>(sgn) * step;
+          // The climb stays in the bounding box: on a mesh whose depth grows outwards (faces
+          // wound inside out) it would otherwise climb for ever (fuzz_obj's timeout input).
+          if (!(p[axis] >= lo_[axis] && p[axis] <= hi_[axis])) continue;
           const T d = query(p).depth;
           if (d > best) {
             best = d;
