@@ -423,13 +423,17 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
       if (e.phase != calibration_phase::verify && (!best || miss(e) < miss(*best))) best = &e;
     return best;
   };
+  // Evaluation e on the search seeds becomes the result's (Av, SD) and search fit.
+  auto take = [&](const calibration_evaluation<T>& e) {
+    res.mean = e.mean;
+    res.sd = e.sd;
+    res.ratio = e.ratio;
+    res.search_m = e.fit.m;
+    res.search_sigma0 = e.fit.sigma0;
+  };
   auto keep_best = [&] {
     const calibration_evaluation<T>* best = closest();
-    res.mean = best->mean;
-    res.sd = best->sd;
-    res.ratio = best->ratio;
-    res.search_m = best->fit.m;
-    res.search_sigma0 = best->fit.sigma0;
+    take(*best);
     return detail::cat("the evaluation closest to both targets is kept (number ", best->number, ", pass ", best->pass,
                        ": SD/Av ", static_cast<double>(best->ratio), ", Av ", static_cast<double>(best->mean),
                        " Pa, m ", static_cast<double>(best->fit.m), ", sigma_0 ", static_cast<double>(best->fit.sigma0),
@@ -721,11 +725,7 @@ calibration_result<T> calibrate(const calibration_target<T>& target, const calib
     bool met = false;
     auto accept = [&](const calibration_evaluation<T>& e) {
       res.status = calibration_status::converged;
-      res.mean = e.mean;
-      res.sd = e.sd;
-      res.ratio = e.ratio;
-      res.search_m = e.fit.m;
-      res.search_sigma0 = e.fit.sigma0;
+      take(e);
     };
     for (std::size_t k = 0; k < opt.max_joint_steps && !met; ++k) {
       const calibration_evaluation<T> b = *closest();

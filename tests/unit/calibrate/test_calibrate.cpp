@@ -68,6 +68,12 @@ std::vector<double> weibull_strengths(double scale, double m, std::uint64_t seed
   return x;
 }
 
+// The fit (kappa, eta) of seed's n Exp(1) draws, the uniforms every synthetic law above uses.
+stats::weibull_fit<double> unit_fit(std::uint64_t seed, std::size_t n) {
+  const auto unit = weibull_strengths(1.0, 1.0, seed, n);
+  return stats::fit_weibull_mle(std::span<const double>(unit));
+}
+
 }  // namespace
 
 TEMPLATE_TEST_CASE("calibrate recovers (Av, SD) of a synthetic law", "[calibrate]", float, double) {
@@ -210,8 +216,7 @@ TEST_CASE("calibrate: an evaluation of the passes that met both targets is the a
   // meets m* there; the Av step goes 0.1 % up, past the jump: sigma_0 5 % off, and with one Av
   // evaluation allowed the passes end off target. The search's evaluation met both: it is kept,
   // converged, without a joint step.
-  const auto unit = weibull_strengths(1.0, 1.0, 1, 300);
-  const double ln_eta = std::log(stats::fit_weibull_mle(std::span<const double>(unit)).sigma0);
+  const double ln_eta = std::log(unit_fit(1, 300).sigma0);
   const double c = 0.999 * 2.9e6 / (500e3 * std::exp(ln_eta / 3.2));
   auto law = [&](double mean, double sd, std::uint64_t seed, std::size_t n) {
     return weibull_strengths(c * mean * (mean > 500.5e3 ? 1.05 : 1.0), 3.2 * std::pow(sd / mean, -0.8), seed, n);
@@ -283,8 +288,7 @@ TEST_CASE("calibrate: joint steps converge where the alternation of r and Av div
   // sigma_0* by at most (tol_m, tol_s) in logs, so it is off by |J^-1| (tol_m, tol_s) with
   // J^-1 = [[1, 0.6], [1.5, -0.8]] / (-1.7); 10 % more for the eta term's slope (|ln eta| <= 0.24
   // at 4 sd, times 0.8/m = 0.25: <= 0.06 against J's 1.5).
-  const auto unit = weibull_strengths(1.0, 1.0, o.seed, o.tests);
-  const auto fe = stats::fit_weibull_mle(std::span<const double>(unit));
+  const auto fe = unit_fit(o.seed, o.tests);
   const double kappa = fe.m, ln_eta = std::log(fe.sigma0);
   const double b1 = std::log(3.2 / (3.2 * kappa)), b2 = std::log(2.9e6 / (5.8 * 500e3)) - ln_eta * kappa / 3.2;
   // -0.8 x - 0.6 y = b1, -1.5 x + y = b2
