@@ -5,6 +5,7 @@
 // one bond's rank-k modification of the factor, against Eigen's SimplicialLDLT on the same matrix.
 #include <crush/agglomerate/bonds.hpp>
 #include <crush/core/random.hpp>
+#include <crush/fixture/diametral_test.hpp>
 #include <crush/io/agglomerate_csv.hpp>
 #include <crush/solve/event_driven.hpp>
 #include <crush/strength/distributions.hpp>
@@ -14,6 +15,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -185,6 +187,28 @@ void bm_bond_update(benchmark::State& state) {
   }
 }
 
+// The fragment count that the event solver takes after every group of breaks (eject_loose, with
+// loose pieces ejected; crush::fragment_statistics with labels): the paper's particle with the
+// flaws of bond sample 1 broken (the bonds of zero normal or shear strength, 586 of 1449), to set
+// against one solve (pieces/solve_two_rhs) or one bond's rank-6 modification, which every group needs.
+void bm_fragment_statistics(benchmark::State& state) {
+  const auto& g = paper_particle<double>();
+  const auto st = sample<double>(1);
+  std::vector<std::uint8_t> intact(g.bond_count(), 1);
+  std::size_t flaws = 0;
+  for (std::size_t b = 0; b < g.bond_count(); ++b)
+    if (st.normal[b] == 0.0 || st.shear[b] == 0.0) intact[b] = 0, ++flaws;
+  std::vector<std::uint32_t> labels;
+  std::uint32_t main = 0;
+  std::size_t fragments = 0;
+  for (auto _ : state) {
+    fragments = fragment_statistics(g, intact, &labels, &main).first;
+    benchmark::DoNotOptimize(labels.data());
+  }
+  state.counters["bonds_broken"] = static_cast<double>(flaws);
+  state.counters["fragments"] = static_cast<double>(fragments);
+}
+
 const int registered = [] {
   auto add = [](const char* name, config c) {
     benchmark::RegisterBenchmark(name, [c](benchmark::State& st) { bm_test<double>(st, c); })
@@ -203,6 +227,7 @@ const int registered = [] {
   benchmark::RegisterBenchmark("pieces/solve_two_rhs/column_sweep", bm_solve, std::size_t{1})
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("pieces/bond_rank6_remove_and_restore", bm_bond_update)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("pieces/fragment_statistics", bm_fragment_statistics)->Unit(benchmark::kMicrosecond);
   return 0;
 }();
 
