@@ -2,14 +2,20 @@
 // garbage; floppy modes that carry no load (rigid-body modes, free spins) are pinned silently.
 #include "event_fixtures.hpp"
 
+#include <crush/core/random.hpp>
 #include <crush/fixture/observers.hpp>
+#include <crush/io/agglomerate_csv.hpp>
 #include <crush/solve/event_driven.hpp>
+#include <crush/strength/distributions.hpp>
+#include <crush/strength/sampling.hpp>
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 using namespace crush;
 
@@ -239,4 +245,64 @@ TEMPLATE_TEST_CASE("broken bonds as contacts: a chip squeezed out between fricti
     // D = 0.02 r, at the peak F = k_all 0.02 r (a linear load path: rounding only).
     CHECK(res.test.peak_force == Approx(k_all * T(0.02) * r).epsilon(tol));
   }
+}
+
+namespace {
+// The displacements and bond states an event-driven test ends in.
+struct end_state {
+  std::vector<vec3<double>> u;
+  std::vector<std::uint8_t> intact;
+  template <class S, class R>
+  void on_end(const S& scene, const R&) {
+    u = scene.particles().u;
+    intact = scene.bond_intact_mask();
+  }
+};
+}  // namespace
+
+TEST_CASE("a group of breaks that ejects a piece and then ends the test as a mechanism is undone whole",
+          "[event][mechanism]") {
+  // The paper's particle (488 sub-spheres, 1449 bonds at f = 1.1), moments, strengths rectified
+  // N(500, 700) kPa. In these two tests the last group of breaks cuts off a piece and takes it
+  // out (eject_loose, or with broken bonds as contacts eject_squeezed after a runaway), and then
+  // the re-solve runs away: the test ends before the group, so the ejection must be undone with
+  // the breaks (restore_state). Found with event_driven.hpp instrumented to print each undone
+  // ejection: over bond samples 1-99, 29 of the tests with bonds removed and 2 of the first 22
+  // with bonds as contacts end this way; removed, sample 6, one break at D = 20.0 um ejects
+  // one sub-sphere; as contacts, sample 3, one break at D = 18.0 um ejects one.
+  // The reference is the same test stopped by max_steps at its last reported state (after_report
+  // checks the step limit there): the same breaks, ejections, fragments and displacements.
+  // (With the count of the undone ejection left in stats.ejected, the first CHECK fails.)
+  auto g = io::read_spheres_csv<double>(std::string(CRUSH_SOURCE_DIR) + "/benchmarks/yade/data/paper_particle_spheres.csv");
+  detect_bonds(g, bond_rule<double>::interaction_factor(1.1));
+  REQUIRE(g.bond_count() == 1449);
+  event_options<double> ev;
+  ev.moments = true;
+  std::uint64_t seed = 6;
+  SECTION("bonds removed: the loose piece") {}
+  SECTION("bonds as contacts: the squeezed piece") {
+    ev.broken = broken_bond_rule::contact;
+    seed = 3;
+  }
+  auto eng = make_stream(seed, 0);
+  const rectified_normal<double> law(500e3, 700e3);
+  const auto st = sample_bond_strengths(g, law, law, eng);
+  test_options<double> o;
+  o.max_strain = 0.3;
+  end_state a, b;
+  const auto full = event_driven_test<double>(g, material<double>{}, 1e12, o, tension_or_shear{}, ev).run_detailed(st, a);
+  INFO(full.test.stop_detail);
+  REQUIRE(full.test.reason == stop_reason::mechanism);
+  o.max_steps = full.test.steps;
+  const auto cut = event_driven_test<double>(g, material<double>{}, 1e12, o, tension_or_shear{}, ev).run_detailed(st, b);
+  REQUIRE(cut.test.reason == stop_reason::step_limit);
+  CHECK(full.stats.ejected == cut.stats.ejected);
+  CHECK(full.stats.breaks == cut.stats.breaks);
+  CHECK(full.test.bonds_broken == cut.test.bonds_broken);
+  CHECK(full.test.bonds_broken_shear == cut.test.bonds_broken_shear);
+  CHECK(full.test.fragments == cut.test.fragments);
+  CHECK(full.test.largest_fragment_fraction == cut.test.largest_fragment_fraction);
+  CHECK(full.test.peak_force == cut.test.peak_force);
+  CHECK(a.intact == b.intact);
+  CHECK(a.u == b.u);
 }
