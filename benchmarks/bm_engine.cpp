@@ -2,11 +2,12 @@
 // benchmarks/yade/data/paper_particle_spheres.csv): time per step, bond updates per second, and
 // what each scene switch, law, scalar type and the batched bond loop cost. YADE's time on the same
 // configuration is measured by benchmarks/yade/time_vs_crush.sh.
+#include "yade/paper_particle.hpp"
+
 #include <crush/agglomerate/bonds.hpp>
 #include <crush/contact/hertz_mindlin.hpp>
 #include <crush/contact/parallel_bond.hpp>
 #include <crush/fixture/diametral_test.hpp>
-#include <crush/io/agglomerate_csv.hpp>
 #include <crush/solve/integrators.hpp>
 #include <crush/solve/scene.hpp>
 #include <crush/strength/distributions.hpp>
@@ -26,9 +27,7 @@ const agglomerate<T>& paper_particle(double factor) {
   static std::map<double, agglomerate<T>> cache;
   auto it = cache.find(factor);
   if (it == cache.end()) {
-    agglomerate<T> g = io::read_spheres_csv<T>(std::string(CRUSH_SOURCE_DIR) + "/benchmarks/yade/data/paper_particle_spheres.csv");
-    detect_bonds(g, bond_rule<T>::interaction_factor(static_cast<T>(factor)));
-    it = cache.emplace(factor, std::move(g)).first;
+    it = cache.emplace(factor, yade_data::paper_particle<T>(static_cast<T>(factor))).first;
   }
   return it->second;
 }

@@ -3,10 +3,11 @@
 // factor 1.1; strengths rectified N(500, 700) kPa by YADE's area rule): time per test and what it
 // met (events, breaks, solves, factorisations), and the cost of one factorisation, one solve and
 // one bond's rank-k modification of the factor, against Eigen's SimplicialLDLT on the same matrix.
+#include "yade/paper_particle.hpp"
+
 #include <crush/agglomerate/bonds.hpp>
 #include <crush/core/random.hpp>
 #include <crush/fixture/diametral_test.hpp>
-#include <crush/io/agglomerate_csv.hpp>
 #include <crush/solve/event_driven.hpp>
 #include <crush/strength/distributions.hpp>
 #include <crush/strength/sampling.hpp>
@@ -28,12 +29,7 @@ using namespace crush;
 
 template <class T>
 const agglomerate<T>& paper_particle() {
-  static const agglomerate<T> g = [] {
-    agglomerate<T> a =
-        io::read_spheres_csv<T>(std::string(CRUSH_SOURCE_DIR) + "/benchmarks/yade/data/paper_particle_spheres.csv");
-    detect_bonds(a, bond_rule<T>::interaction_factor(T(1.1)));
-    return a;
-  }();
+  static const agglomerate<T> g = yade_data::paper_particle<T>();
   return g;
 }
 

@@ -1,9 +1,9 @@
 // The batched bond set of yade_cohesive (structure of arrays, vectorisable loop) against the
 // generic scalar set: the same physics, step for step.
 #include "engine_fixtures.hpp"
+#include "../../../benchmarks/yade/paper_particle.hpp"
 
 #include <crush/fixture/diametral_test.hpp>
-#include <crush/io/agglomerate_csv.hpp>
 #include <crush/solve/integrators.hpp>
 #include <crush/solve/time_step.hpp>
 #include <crush/strength/distributions.hpp>
@@ -188,8 +188,7 @@ TEMPLATE_TEST_CASE_SIG("the vector scatter is the scalar scatter to the bit", "[
                        (minimal_features, false)) {
   // The paper's particle (1449 bonds, blocks of 64, the last of 41) in a fast breakable test,
   // checked every 100 steps: flagged bonds (breaking, opening, sliding) among unflagged ones.
-  auto g = io::read_spheres_csv<double>(std::string(CRUSH_SOURCE_DIR) + "/benchmarks/yade/data/paper_particle_spheres.csv");
-  detect_bonds(g, bond_rule<double>::interaction_factor(1.1));
+  auto g = yade_data::paper_particle<double>();
   REQUIRE(g.bond_count() == 1449);
   auto eng = make_stream(13, 0);
   const rectified_normal<double> dist(500e3, 700e3);

@@ -1,10 +1,10 @@
 // Mechanisms: networks that cannot carry the platen are detected and reported, never solved into
 // garbage; floppy modes that carry no load (rigid-body modes, free spins) are pinned silently.
 #include "event_fixtures.hpp"
+#include "../../../benchmarks/yade/paper_particle.hpp"
 
 #include <crush/core/random.hpp>
 #include <crush/fixture/observers.hpp>
-#include <crush/io/agglomerate_csv.hpp>
 #include <crush/solve/event_driven.hpp>
 #include <crush/strength/distributions.hpp>
 #include <crush/strength/sampling.hpp>
@@ -273,8 +273,7 @@ TEST_CASE("a group of breaks that ejects a piece and then ends the test as a mec
   // The reference is the same test stopped by max_steps at its last reported state (after_report
   // checks the step limit there): the same breaks, ejections, fragments and displacements.
   // (With the count of the undone ejection left in stats.ejected, the first CHECK fails.)
-  auto g = io::read_spheres_csv<double>(std::string(CRUSH_SOURCE_DIR) + "/benchmarks/yade/data/paper_particle_spheres.csv");
-  detect_bonds(g, bond_rule<double>::interaction_factor(1.1));
+  auto g = yade_data::paper_particle<double>();
   REQUIRE(g.bond_count() == 1449);
   event_options<double> ev;
   ev.moments = true;
