@@ -220,6 +220,13 @@ TEST_CASE("invalid settings are refused with the value named", "[event][api]") {
   test_options<double> o;
   o.max_strain = 0;
   CHECK_THROWS_WITH(event_driven_test<double>(g, m, 1e12, o), Catch::Matchers::Contains("maximum strain"));
+  // FIRE's flaws at the onset are not this solver's rule: asking for them is an error, not ignored.
+  o = {};
+  o.break_flaws_at_onset = true;
+  CHECK_THROWS_WITH(event_driven_test<double>(g, m, 1e12, o),
+                    Catch::Matchers::Contains("break_flaws_at_onset = true is not supported"));
+  o.break_flaws_at_onset = false;
+  CHECK_NOTHROW(event_driven_test<double>(g, m, 1e12, o));
   event_driven_test<double> t(g, m, 1e12);
   CHECK_THROWS_WITH(t.run(event_test::strengths<double>(3, 1.0, 1.0)), Catch::Matchers::Contains("for 7 bonds"));
   auto bad = event_test::strengths<double>(7, 1.0, 1.0);
