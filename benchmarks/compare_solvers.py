@@ -9,9 +9,11 @@ the peak force per test |F - F_ref| / F_ref (median and 90th percentile, type-7 
 the per-seed pairing removes the bond samples' scatter, so this resolves a shift of the strength
 scale far below the Weibull bounds), the Weibull fits of both on those tests
 (`crush fit --json`: MLE, 90 % pivotal bounds), and the mean wall time per test (timings.csv).
+With --low F it then lists each candidate's tests below F times its median strength beside the
+reference's (the early ends of docs/data/count-event/README.md).
 
 Usage:
-  python3 benchmarks/compare_solvers.py --crush build/bin/crush --reference DIR CANDIDATE_DIR [...]
+  python3 benchmarks/compare_solvers.py --crush build/bin/crush --reference DIR CANDIDATE_DIR [...] [--low 0.5]
 (each DIR a campaign directory, or a results.csv kept from one, as in docs/data/fire-quiet/)
 """
 import argparse
@@ -78,7 +80,11 @@ def main():
     ap.add_argument("--crush", default=os.path.join(os.path.dirname(__file__), "..", "build", "bin", "crush"))
     ap.add_argument("--reference", required=True, help="campaign directory of the reference")
     ap.add_argument("candidates", nargs="+", help="campaign directories to compare with it")
+    ap.add_argument("--low", type=float, default=0, metavar="FRACTION",
+                    help="also list, after the table, each candidate's tests below FRACTION x its median "
+                         "strength with the reference's, and the median F/F_ref of those and of the others")
     args = ap.parse_args()
+    lows = []
     ref = read_results(args.reference)
     print("| campaign | tests | time per test (s) | peak error, median | peak error, 90th pct | "
           "signed error, median | paired bias, mean ln(F/F_ref) (90 %) | m (90 %) | reference m (90 %) | sigma_0 kPa (90 %) | reference sigma_0 kPa (90 %) |")
@@ -100,6 +106,20 @@ def main():
         t = mean_time(d, set(common))
         print(f"| {d} | {len(common)} | {'-' if math.isnan(t) else f'{t:.3g}'} | {statistics.median(a):.3f} | "
               f"{p90(a):.3f} | {statistics.median(rel):+.3f} | {paired_bias(fc, fr)} | {mc} | {mr} | {sc} | {sr} |")
+        if args.low > 0:
+            lows.append((d, common, cand))
+    for d, common, cand in lows:
+        cut = args.low * statistics.median(float(cand[k]["sigma_Pa"]) for k in common)
+        low = [k for k in common if float(cand[k]["sigma_Pa"]) < cut]
+        print(f"\n{d}: {len(low)} of {len(common)} tests below {args.low:g} x its median ({cut / 1e3:.1f} kPa)")
+        for k in low:
+            print(f"  test {k}: {float(cand[k]['sigma_Pa']) / 1e3:.1f} kPa ({cand[k]['stop_reason']}), "
+                  f"reference {float(ref[k]['sigma_Pa']) / 1e3:.1f} kPa ({ref[k]['stop_reason']})")
+        for name, ks in (("those", low), ("the others", [k for k in common if k not in low])):
+            if ks:
+                r = [float(cand[k]["peak_force_N"]) / float(ref[k]["peak_force_N"]) for k in ks]
+                print(f"  {name}: F/F_ref median {statistics.median(r):.3f} ({min(r):.3f}-{max(r):.3f}); reference "
+                      f"{min(float(ref[k]['sigma_Pa']) for k in ks) / 1e3:.1f}-{max(float(ref[k]['sigma_Pa']) for k in ks) / 1e3:.1f} kPa")
 
 
 if __name__ == "__main__":
