@@ -9,8 +9,8 @@ the peak force per test |F - F_ref| / F_ref (median and 90th percentile, type-7 
 the per-seed pairing removes the bond samples' scatter, so this resolves a shift of the strength
 scale far below the Weibull bounds), the Weibull fits of both on those tests
 (`crush fit --json`: MLE, 90 % pivotal bounds), and the mean wall time per test (timings.csv).
-With --low F it then lists each candidate's tests below F times its median strength beside the
-reference's (the early ends of docs/data/count-event/README.md).
+With --low F it then lists each candidate's tests below F times its median strength (over the
+tests in common) beside the reference's (the early ends of docs/data/count-event/README.md).
 
 Usage:
   python3 benchmarks/compare_solvers.py --crush build/bin/crush --reference DIR CANDIDATE_DIR [...] [--low 0.5]
@@ -82,7 +82,8 @@ def main():
     ap.add_argument("candidates", nargs="+", help="campaign directories to compare with it")
     ap.add_argument("--low", type=float, default=0, metavar="FRACTION",
                     help="also list, after the table, each candidate's tests below FRACTION x its median "
-                         "strength with the reference's, and the median F/F_ref of those and of the others")
+                         "strength over the tests in common, with the reference's, and the median F/F_ref "
+                         "of those and of the others")
     args = ap.parse_args()
     lows = []
     ref = read_results(args.reference)

@@ -168,13 +168,14 @@ class event_driven_test {
       : grain_(grain), spheres_(spheres), platen_young_(platen_young), opts_(opts), crit_(crit), ev_(ev) {
     opts_.validate();
     ev_.validate();
-    // This solver breaks a flaw when it first carries a demand (at x = 0 of the first loaded
-    // state, the most demanded first), not all of them at the onset as FIRE does by default: the
-    // option is refused rather than ignored (docs/engine.md, "Flaws at the onset").
+    // This solver breaks a flaw when a demand first fails it under the criterion (at x = 0 of the
+    // first loaded state, the most demanded first; a flaw in compression can hold), not all of
+    // them at the onset as FIRE does by default: the option is refused rather than ignored
+    // (docs/engine.md, "Flaws at the onset").
     if (opts_.break_flaws_at_onset.value_or(false))
       throw invalid_argument(
           "event-driven test: test_options::break_flaws_at_onset = true is not supported (the event-driven "
-          "solver breaks a flaw when it first carries a demand); leave it unset or false");
+          "solver breaks a flaw when a demand first fails it); leave it unset or false");
     grain_.validate();
     spheres_.validate("sub-sphere material");
     if (!(platen_young_ > T(0)))
