@@ -1,7 +1,7 @@
 // Probe (not built by CMake): the event-driven solver with the flaws (bonds of zero normal or shear
 // strength) broken before the test, as FIRE and the explicit runs break them at the onset
 // (docs/engine.md, "Flaws at the onset"), against the solver as it is, which breaks a flaw only
-// when it carries a demand. The grain with the flaws removed keeps its largest connected piece
+// when a demand first fails it. The grain with the flaws removed keeps its largest connected piece
 // (the pieces cut off would be ejected at the first break: --event-loose eject). The campaign's
 // settings: moments, tension-or-shear, rectified N(500, 700) kPa, make_stream(seed, 0),
 // d = --diameter. docs/data/count-event/README.md. Reproduce with:
@@ -15,7 +15,6 @@
 #include <crush/strength/distributions.hpp>
 #include <crush/strength/sampling.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -25,12 +24,15 @@ using namespace crush;
 
 namespace {
 
+// A flaw under tension_or_shear: a bond that any tension or any shear breaks.
+bool is_flaw(const bond_strengths<double>& st, std::size_t b) { return !(st.normal[b] > 0 && st.shear[b] > 0); }
+
 // The grain's bonds without the flaws, reduced to the largest connected piece (sub-spheres and
 // bonds renumbered in order), with the strengths of the bonds kept.
 std::pair<agglomerate<double>, bond_strengths<double>> without_flaws(const agglomerate<double>& g,
                                                                     const bond_strengths<double>& st) {
   std::vector<std::uint8_t> keep(g.bond_count());
-  for (std::size_t b = 0; b < keep.size(); ++b) keep[b] = st.normal[b] > 0 && st.shear[b] > 0;
+  for (std::size_t b = 0; b < keep.size(); ++b) keep[b] = !is_flaw(st, b);
   const components c = connected_components(g.size(), g.bonds, keep);
   std::uint32_t big = 0;
   for (std::uint32_t k = 0; k < c.count; ++k)
@@ -78,7 +80,7 @@ int main(int argc, char** argv) {
     const auto [h, hst] = without_flaws(g, st);
     const auto first = event_driven_test<double>(h, material<double>{}, 1e12, o, tension_or_shear{}, ev).run(hst);
     std::size_t flaws = 0;
-    for (std::size_t b = 0; b < g.bond_count(); ++b) flaws += !(st.normal[b] > 0 && st.shear[b] > 0);
+    for (std::size_t b = 0; b < g.bond_count(); ++b) flaws += is_flaw(st, b);
     std::printf("%llu,%.10g,%s,%.10g,%s,%zu,%zu,%zu\n", static_cast<unsigned long long>(seed), as_is.sigma,
                 to_string(as_is.reason), first.sigma, to_string(first.reason), flaws, h.size(), h.bond_count());
     std::fflush(stdout);
